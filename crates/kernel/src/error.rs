@@ -1,0 +1,24 @@
+use thiserror::Error;
+
+/// Invalid kernel or grid parameters, each with the offending value.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum KernelError {
+    /// The sedimentation exponent α must be finite and in (0, 1].
+    #[error("alpha must be a finite number in (0, 1], got {0}")]
+    InvalidAlpha(f64),
+    /// The fractal dimension must be finite and in (1, 3].
+    #[error("fractal dimension d_f must be a finite number in (1, 3], got {0}")]
+    InvalidFractalDimension(f64),
+    /// An unknown kernel name.
+    #[error("unknown kernel '{0}' (expected one of: diffsed, constant, sum, product)")]
+    UnknownKernel(String),
+    /// The number of exactly resolved integer masses must be at least 1.
+    #[error("exact-below must be at least 1 (got {0})")]
+    InvalidExactBelow(u64),
+    /// Geometric bins per decade must be between 1 and 10000.
+    #[error("bins-per-decade must be between 1 and 10000 (got {0})")]
+    InvalidBinsPerDecade(u64),
+    /// The largest mass must be finite and at least 2 (the rods start has mass 2).
+    #[error("max-mass must be a finite number >= 2, got {0}")]
+    InvalidMaxMass(f64),
+}

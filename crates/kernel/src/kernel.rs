@@ -1,0 +1,212 @@
+//! Collision kernels K(x, y) and their values on a grid.
+
+use crate::{KernelError, MassGrid};
+use serde::{Deserialize, Serialize};
+use std::fmt::Debug;
+
+/// A symmetric coagulation kernel: the rate constant K(x, y) ≥ 0 for a
+/// collision of clusters of masses x and y (monomer units), in units of
+/// the kernel's prefactor. Implement this trait to add a kernel; the
+/// solver needs nothing else.
+pub trait Kernel: Debug + Send + Sync {
+    /// K(x, y); must be symmetric, non-negative and finite for x, y ≥ ½.
+    fn rate(&self, x: f64, y: f64) -> f64;
+
+    /// Short name written to `run.json`.
+    fn name(&self) -> &str;
+}
+
+/// The built-in kernels of DESIGN.md.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "name", rename_all = "lowercase")]
+pub enum BuiltinKernel {
+    /// K = 1.
+    Constant,
+    /// K = x + y.
+    Sum,
+    /// K = x y (gels at t = 1/n0).
+    Product,
+    /// Differential sedimentation (paper eq. 7):
+    /// K = |x^a − y^a| (x^{1/d_f} + y^{1/d_f})², a = α − 1/d_f.
+    Diffsed {
+        /// Fall-speed exponent α of paper eq. 4 (½ inertial, 1 viscous).
+        alpha: f64,
+        /// Fractal dimension d_f.
+        df: f64,
+    },
+}
+
+/// The self-consistent fractal dimension of paper eq. 11:
+/// d_f = max[2, 1/(1 − α)] for α ≤ ⅔, and 3 above.
+pub fn self_consistent_df(alpha: f64) -> f64 {
+    if alpha <= 2.0 / 3.0 {
+        (1.0 / (1.0 - alpha)).max(2.0)
+    } else {
+        3.0
+    }
+}
+
+impl BuiltinKernel {
+    /// Parses a kernel by name; `alpha` and `df` are used by `diffsed` only,
+    /// with `df` defaulting to [`self_consistent_df`] of `alpha`.
+    pub fn from_name(name: &str, alpha: f64, df: Option<f64>) -> Result<Self, KernelError> {
+        match name {
+            "constant" => Ok(Self::Constant),
+            "sum" => Ok(Self::Sum),
+            "product" => Ok(Self::Product),
+            "diffsed" => Self::diffsed(alpha, df),
+            other => Err(KernelError::UnknownKernel(other.to_string())),
+        }
+    }
+
+    /// The diffsed kernel, validated: α ∈ (0, 1], d_f ∈ (1, 3]
+    /// (default: the self-consistent d_f of paper eq. 11).
+    pub fn diffsed(alpha: f64, df: Option<f64>) -> Result<Self, KernelError> {
+        if !(alpha.is_finite() && alpha > 0.0 && alpha <= 1.0) {
+            return Err(KernelError::InvalidAlpha(alpha));
+        }
+        let df = df.unwrap_or_else(|| self_consistent_df(alpha));
+        if !(df.is_finite() && df > 1.0 && df <= 3.0) {
+            return Err(KernelError::InvalidFractalDimension(df));
+        }
+        Ok(Self::Diffsed { alpha, df })
+    }
+
+    /// Homogeneity degree λ: K(cx, cy) = c^λ K(x, y). For diffsed,
+    /// λ = α + 1/d_f (paper, below eq. 10).
+    pub fn homogeneity(&self) -> f64 {
+        match *self {
+            Self::Constant => 0.0,
+            Self::Sum => 1.0,
+            Self::Product => 2.0,
+            Self::Diffsed { alpha, df } => alpha + 1.0 / df,
+        }
+    }
+
+    /// The exponent ν of K(i, j) ~ i^μ j^ν for 1 ≪ i ≪ j. For diffsed,
+    /// ν = max(α + 1/d_f, 2/d_f) (paper eq. 10). With ν > 1 the
+    /// mean-field equations gel instantly (Van Dongen 1987).
+    pub fn nu(&self) -> f64 {
+        match *self {
+            Self::Constant => 0.0,
+            Self::Sum => 1.0,
+            Self::Product => 1.0,
+            Self::Diffsed { alpha, df } => (alpha + 1.0 / df).max(2.0 / df),
+        }
+    }
+}
+
+impl Kernel for BuiltinKernel {
+    #[inline]
+    fn rate(&self, x: f64, y: f64) -> f64 {
+        match *self {
+            Self::Constant => 1.0,
+            Self::Sum => x + y,
+            Self::Product => x * y,
+            Self::Diffsed { alpha, df } => {
+                let a = alpha - 1.0 / df;
+                let r = 1.0 / df;
+                let s = x.powf(r) + y.powf(r);
+                (x.powf(a) - y.powf(a)).abs() * s * s
+            }
+        }
+    }
+
+    fn name(&self) -> &str {
+        match self {
+            Self::Constant => "constant",
+            Self::Sum => "sum",
+            Self::Product => "product",
+            Self::Diffsed { .. } => "diffsed",
+        }
+    }
+}
+
+/// Kernel values at the pivots of a grid, `K(x_i, x_j)` for all bin pairs,
+/// stored densely (row-major, symmetric). Rows are filled in parallel-safe
+/// independent chunks by the caller's thread pool if it chooses to.
+#[derive(Debug, Clone)]
+pub struct KernelMatrix {
+    n: usize,
+    values: Vec<f64>,
+}
+
+impl KernelMatrix {
+    /// Evaluates `kernel` at every pair of pivots of `grid`.
+    pub fn at_pivots(kernel: &dyn Kernel, grid: &MassGrid) -> Self {
+        let n = grid.len();
+        let mut values = vec![0.0; n * n];
+        for (i, bi) in grid.bins().iter().enumerate() {
+            for (j, bj) in grid.bins().iter().enumerate().skip(i) {
+                let k = kernel.rate(bi.pivot, bj.pivot);
+                values[i * n + j] = k;
+                values[j * n + i] = k;
+            }
+        }
+        KernelMatrix { n, values }
+    }
+
+    /// K(x_i, x_j).
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.values[i * self.n + j]
+    }
+
+    /// Number of bins.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// True for an empty grid.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn self_consistent_df_matches_paper_eq_11() {
+        assert_eq!(self_consistent_df(0.3), 2.0);
+        assert_eq!(self_consistent_df(0.5), 2.0);
+        assert!((self_consistent_df(0.55) - 1.0 / 0.45).abs() < 1e-15);
+        assert!((self_consistent_df(2.0 / 3.0) - 3.0).abs() < 1e-12);
+        assert_eq!(self_consistent_df(0.8), 3.0);
+    }
+
+    #[test]
+    fn diffsed_vanishes_for_equal_masses() {
+        let k = BuiltinKernel::diffsed(0.55, None).unwrap();
+        assert_eq!(k.rate(7.0, 7.0), 0.0);
+        assert!(k.rate(1.0, 2.0) > 0.0);
+    }
+
+    #[test]
+    fn bad_parameters_are_rejected() {
+        assert!(BuiltinKernel::diffsed(f64::NAN, None).is_err());
+        assert!(BuiltinKernel::diffsed(-0.1, None).is_err());
+        assert!(BuiltinKernel::diffsed(0.5, Some(1.0)).is_err());
+        assert!(BuiltinKernel::diffsed(0.5, Some(f64::NAN)).is_err());
+        assert!(BuiltinKernel::from_name("brownian", 0.5, None).is_err());
+    }
+
+    proptest! {
+        #[test]
+        fn kernels_are_symmetric_and_homogeneous(
+            x in 1.0f64..1e6, y in 1.0f64..1e6, c in 0.1f64..100.0,
+            alpha in 0.05f64..1.0, df in 1.5f64..3.0,
+        ) {
+            for k in [BuiltinKernel::Constant, BuiltinKernel::Sum, BuiltinKernel::Product,
+                      BuiltinKernel::diffsed(alpha, Some(df)).unwrap()] {
+                let kxy = k.rate(x, y);
+                prop_assert!((kxy - k.rate(y, x)).abs() <= 1e-12 * kxy.abs());
+                prop_assert!(kxy >= 0.0);
+                let scaled = k.rate(c * x, c * y);
+                let expect = c.powf(k.homogeneity()) * kxy;
+                prop_assert!((scaled - expect).abs() <= 1e-9 * expect.abs() + 1e-300);
+            }
+        }
+    }
+}
