@@ -1,0 +1,60 @@
+//! Step-size control from the scaled error norm.
+
+/// The weighted RMS norm of the error estimate,
+/// `sqrt(mean((e_i / (atol + rtol·max(|y0_i|, |y1_i|)))²))`.
+pub fn error_norm(err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f64) -> f64 {
+    let mut sum = 0.0;
+    for ((e, a), b) in err.iter().zip(y0).zip(y1) {
+        let scale = atol + rtol * a.abs().max(b.abs());
+        let r = e / scale;
+        sum += r * r;
+    }
+    (sum / err.len() as f64).sqrt()
+}
+
+/// A proportional–integral step controller (Gustafsson 1991) with its own
+/// knobs and memory.
+#[derive(Debug, Clone, Copy)]
+pub struct PiController {
+    /// Safety factor on the proposed step.
+    pub safety: f64,
+    /// Smallest factor by which a step may shrink.
+    pub min_factor: f64,
+    /// Largest factor by which a step may grow.
+    pub max_factor: f64,
+    previous_error: f64,
+    exponent: f64,
+}
+
+impl PiController {
+    /// A controller for an error estimate of order `embedded_order`.
+    pub fn new(embedded_order: usize) -> Self {
+        PiController {
+            safety: 0.9,
+            min_factor: 0.2,
+            max_factor: 5.0,
+            previous_error: 1.0,
+            exponent: 1.0 / (embedded_order as f64 + 1.0),
+        }
+    }
+
+    /// Factor for the next step after an accepted step with error `err ≤ 1`.
+    pub fn accept(&mut self, err: f64) -> f64 {
+        let err = err.max(1e-10);
+        let beta1 = 0.7 * self.exponent;
+        let beta2 = 0.4 * self.exponent;
+        let f = self.safety * err.powf(-beta1) * self.previous_error.powf(beta2);
+        self.previous_error = err;
+        f.clamp(self.min_factor, self.max_factor)
+    }
+
+    /// Factor for retrying a rejected step with error `err > 1`.
+    pub fn reject(&mut self, err: f64) -> f64 {
+        let f = self.safety * err.powf(-self.exponent);
+        if err.is_finite() {
+            f.clamp(self.min_factor, 1.0)
+        } else {
+            self.min_factor
+        }
+    }
+}

@@ -1,0 +1,30 @@
+use thiserror::Error;
+
+/// Numerical failures of the solver, each with the numbers that explain it.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum OdeError {
+    /// The step size fell below the round-off limit of the current time.
+    #[error("step size underflow at t = {t:.6e}: h = {h:.3e} (error norm {err_norm:.3e})")]
+    StepSizeTooSmall { t: f64, h: f64, err_norm: f64 },
+    /// A bin count went negative beyond the tolerance.
+    #[error("negative density in bin {bin} (mass {mass:.4e}) at t = {t:.6e}: count {value:.3e} < -{tolerance:.1e}")]
+    NegativeDensity {
+        bin: usize,
+        mass: f64,
+        value: f64,
+        t: f64,
+        tolerance: f64,
+    },
+    /// Total mass (on the grid plus past its top) drifted from its initial value.
+    #[error("mass not conserved at t = {t:.6e}: relative drift {drift:.3e} exceeds {tolerance:.1e}")]
+    MassNotConserved { t: f64, drift: f64, tolerance: f64 },
+    /// The solution became non-finite (for example a singular iteration matrix).
+    #[error("non-finite solution at t = {t:.6e} with step h = {h:.3e}")]
+    NonFinite { t: f64, h: f64 },
+    /// The step budget ran out before the stop condition.
+    #[error("step limit {max_steps} reached at t = {t:.6e} (s = {s:.4e})")]
+    TooManySteps { max_steps: usize, t: f64, s: f64 },
+    /// Invalid solver options.
+    #[error("{0}")]
+    InvalidOption(String),
+}

@@ -1,0 +1,83 @@
+//! Adaptive explicit embedded Runge–Kutta steps.
+
+use crate::system::{OdeSystem, Stats};
+use crate::tableau::ExplicitTableau;
+
+/// Workspace for one explicit Runge–Kutta method.
+#[derive(Debug)]
+pub struct ExplicitRk {
+    tableau: &'static ExplicitTableau,
+    k: Vec<Vec<f64>>,
+    tmp: Vec<f64>,
+}
+
+impl ExplicitRk {
+    /// Buffers for a system of dimension `dim`.
+    pub fn new(tableau: &'static ExplicitTableau, dim: usize) -> Self {
+        ExplicitRk {
+            tableau,
+            k: vec![vec![0.0; dim]; tableau.stages],
+            tmp: vec![0.0; dim],
+        }
+    }
+
+    /// The coefficients.
+    pub fn tableau(&self) -> &'static ExplicitTableau {
+        self.tableau
+    }
+
+    /// One step of size `h` from `y` with `f0 = f(y)`: writes the new state,
+    /// the error estimate and `f(y_new)`.
+    pub fn step(
+        &mut self,
+        sys: &impl OdeSystem,
+        y: &[f64],
+        f0: &[f64],
+        h: f64,
+        y_new: &mut [f64],
+        err: &mut [f64],
+        f_new: &mut [f64],
+        stats: &mut Stats,
+    ) {
+        let tab = self.tableau;
+        self.k[0].copy_from_slice(f0);
+        for s in 1..tab.stages {
+            self.tmp.copy_from_slice(y);
+            for (j, &a) in tab.a[s].iter().enumerate() {
+                if a != 0.0 {
+                    let kj = &self.k[j];
+                    for (t, kv) in self.tmp.iter_mut().zip(kj) {
+                        *t += h * a * kv;
+                    }
+                }
+            }
+            let (_, rest) = self.k.split_at_mut(s);
+            sys.rhs(&self.tmp, &mut rest[0]);
+            stats.rhs_evals += 1;
+        }
+        if tab.fsal {
+            y_new.copy_from_slice(&self.tmp);
+        } else {
+            y_new.copy_from_slice(y);
+            for (j, &b) in tab.b.iter().enumerate() {
+                for (t, kv) in y_new.iter_mut().zip(&self.k[j]) {
+                    *t += h * b * kv;
+                }
+            }
+        }
+        err.fill(0.0);
+        for (j, &e) in tab.e.iter().enumerate() {
+            if e != 0.0 {
+                for (t, kv) in err.iter_mut().zip(&self.k[j]) {
+                    *t += h * e * kv;
+                }
+            }
+        }
+        if tab.fsal {
+            f_new.copy_from_slice(&self.k[tab.stages - 1]);
+        } else {
+            sys.rhs(y_new, f_new);
+            stats.rhs_evals += 1;
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! Initial conditions projected on the grid.
+
+use crate::Sectional;
+
+/// Initial cluster populations, as number per unit volume.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Init {
+    /// Equal numbers of masses 1 and 2 (the paper's rods, §III).
+    Rods,
+    /// All clusters of mass 1.
+    Monodisperse,
+}
+
+impl Init {
+    /// The point masses and number fractions of this initial condition.
+    pub fn components(&self) -> &'static [(f64, f64)] {
+        match self {
+            Init::Rods => &[(1.0, 0.5), (2.0, 0.5)],
+            Init::Monodisperse => &[(1.0, 1.0)],
+        }
+    }
+
+    /// Largest initial mass.
+    pub fn max_mass(&self) -> f64 {
+        self.components().iter().map(|c| c.0).fold(0.0, f64::max)
+    }
+
+    /// Initial `s = M2/M1`.
+    pub fn s0(&self) -> f64 {
+        let (m1, m2) = self
+            .components()
+            .iter()
+            .fold((0.0, 0.0), |(a, b), &(m, f)| (a + f * m, b + f * m * m));
+        m2 / m1
+    }
+}
+
+/// The state on `sys`'s grid for `init` with total number `n0`: every point
+/// mass is projected on its bin's number and first moment, which keeps
+/// number and mass exact.
+pub fn initial_state(sys: &Sectional, init: Init, n0: f64) -> Vec<f64> {
+    let mut u = vec![0.0; sys.dim()];
+    for &(m, frac) in init.components() {
+        add_point(sys, &mut u, m, frac * n0);
+    }
+    u
+}
+
+/// Adds `number` clusters of exact mass `m` to state `u`.
+pub fn add_point(sys: &Sectional, u: &mut [f64], m: f64, number: f64) {
+    let grid = sys.grid();
+    let b = grid
+        .locate(m)
+        .expect("initial masses lie on the grid (its top is above them)");
+    let bin = grid.bins()[b];
+    u[2 * b] += number;
+    if !sys.is_point(b) {
+        let xi = (m - bin.pivot) / (0.5 * bin.width());
+        u[2 * b + 1] += number * xi;
+    }
+}

@@ -1,0 +1,116 @@
+//! Linearly implicit Rosenbrock steps with an analytic dense Jacobian
+//! factorised by faer.
+
+use crate::lu::DenseLu;
+use crate::system::{OdeSystem, Stats};
+use crate::tableau::RosenbrockTableau;
+
+/// Workspace for one Rosenbrock method: stage vectors, the Jacobian at the
+/// step's start and the LU of `I/(hγ) − J`.
+#[derive(Debug)]
+pub struct Rosenbrock {
+    tableau: &'static RosenbrockTableau,
+    k: Vec<Vec<f64>>,
+    tmp: Vec<f64>,
+    rhs: Vec<f64>,
+    jac: Vec<f64>,
+    lu: DenseLu,
+    /// `h` the current factorisation was made for (NaN: none).
+    factored_h: f64,
+    jacobian_fresh: bool,
+}
+
+impl Rosenbrock {
+    /// Buffers for a system of dimension `dim`.
+    pub fn new(tableau: &'static RosenbrockTableau, dim: usize) -> Self {
+        Rosenbrock {
+            tableau,
+            k: vec![vec![0.0; dim]; tableau.stages],
+            tmp: vec![0.0; dim],
+            rhs: vec![0.0; dim],
+            jac: vec![0.0; dim * dim],
+            lu: DenseLu::new(dim),
+            factored_h: f64::NAN,
+            jacobian_fresh: false,
+        }
+    }
+
+    /// The coefficients.
+    pub fn tableau(&self) -> &'static RosenbrockTableau {
+        self.tableau
+    }
+
+    /// Marks the stored Jacobian stale (call when the step start changes).
+    pub fn new_point(&mut self) {
+        self.jacobian_fresh = false;
+    }
+
+    /// One step of size `h` from `y` with `f0 = f(y)`: writes the new state
+    /// and the error estimate. The Jacobian is evaluated once per step start
+    /// and reused when a rejected step is retried with a smaller `h`.
+    pub fn step(
+        &mut self,
+        sys: &impl OdeSystem,
+        y: &[f64],
+        f0: &[f64],
+        h: f64,
+        y_new: &mut [f64],
+        err: &mut [f64],
+        stats: &mut Stats,
+    ) {
+        let tab = self.tableau;
+        let n = y.len();
+        if !self.jacobian_fresh {
+            sys.jacobian(y, &mut self.jac);
+            stats.jacobian_evals += 1;
+            self.jacobian_fresh = true;
+            self.factored_h = f64::NAN;
+        }
+        if self.factored_h != h {
+            let diag = 1.0 / (h * tab.gamma);
+            let m = self.lu.matrix_mut();
+            for (mv, jv) in m.iter_mut().zip(&self.jac) {
+                *mv = -jv;
+            }
+            for r in 0..n {
+                m[r * n + r] += diag;
+            }
+            self.lu.factor();
+            stats.lu_factorisations += 1;
+            self.factored_h = h;
+        }
+        for s in 0..tab.stages {
+            if s == 0 {
+                self.rhs.copy_from_slice(f0);
+            } else {
+                self.tmp.copy_from_slice(y);
+                for (j, &a) in tab.a[s].iter().enumerate() {
+                    if a != 0.0 {
+                        for (t, kv) in self.tmp.iter_mut().zip(&self.k[j]) {
+                            *t += a * kv;
+                        }
+                    }
+                }
+                sys.rhs(&self.tmp, &mut self.rhs);
+                stats.rhs_evals += 1;
+                for (j, &c) in tab.c[s].iter().enumerate() {
+                    let ch = c / h;
+                    for (r, kv) in self.rhs.iter_mut().zip(&self.k[j]) {
+                        *r += ch * kv;
+                    }
+                }
+            }
+            self.lu.solve(&mut self.rhs);
+            self.k[s].copy_from_slice(&self.rhs);
+        }
+        y_new.copy_from_slice(y);
+        err.fill(0.0);
+        for s in 0..tab.stages {
+            let (m, e) = (tab.m[s], tab.e[s]);
+            for ((yv, ev), kv) in y_new.iter_mut().zip(err.iter_mut()).zip(&self.k[s]) {
+                *yv += m * kv;
+                *ev += e * kv;
+            }
+        }
+    }
+}

@@ -1,0 +1,515 @@
+//! The sectional rate equations (paper eq. 6) on a hybrid mass grid.
+//!
+//! # The scheme: a discontinuous-Galerkin (P1) discretisation
+//!
+//! Each geometric cell `[l, r]` (centre `c`, half-width `h`) carries two
+//! unknowns: its number `N = ∫ n dx` and normalised first moment
+//! `S = ∫ ξ n dx`, `ξ = (x − c)/h`. Inside the cell the density is the
+//! linear profile with those moments, `n(x) = (N + 3 S ξ)/(2h)`, so the cell
+//! mass is `c N + h S` and the cell mean moves with the content. An integer
+//! bin `k` holds clusters of exactly mass `k` (`S ≡ 0`).
+//!
+//! The rate equations are projected on the test functions 1 and ξ of every
+//! cell (a Galerkin method): for a pair of cells `(i, j)` and a target cell
+//! `t`,
+//!
+//! ```text
+//! dN_t/dt ⊃ w ∫∫ K(x,y) n_i(x) n_j(y) 1_t(x+y) dx dy
+//! dS_t/dt ⊃ w ∫∫ K(x,y) n_i(x) n_j(y) ξ_t(x+y) 1_t(x+y) dx dy
+//! dN_i/dt ⊃ −w ∫∫ K n_i n_j,   dS_i/dt ⊃ −w ∫∫ K n_i n_j ξ_i(x)
+//! ```
+//!
+//! with `w = ½` for `i = j` and 1 otherwise (the factor ½ of eq. 6 and the
+//! loss sum over all `j`, including `j = i`). Because the profiles are
+//! linear in `(N, S)`, every term is a bilinear form in the unknowns of
+//! the two cells: the coefficients depend only on grid and kernel and are
+//! computed once, by Gauss–Legendre quadrature split at every target edge
+//! (and at the diagonal, where `diffsed` has a kink). One right-hand side
+//! is then a flat pass over cell pairs — four products and a few dot
+//! products of length four — with no allocation and no kernel evaluation.
+//!
+//! Number and mass are conserved exactly: each collision integral is added
+//! once to the births and subtracted once from each partner, and the mass
+//! of the births, `c_t N_t + h_t S_t`, equals the integral of `(x + y)`.
+//!
+//! # Why this scheme
+//!
+//! With a number-only fixed-pivot state, exact mass conservation forces the
+//! flux of clusters that grow by accreting small ones to be first-order
+//! upwind, which spreads the distribution (DESIGN.md: the cell average
+//! technique of Kumar et al. 2006 needs 80 bins per decade for 1% on the
+//! differential-sedimentation kernel at large s). Carrying the first
+//! moment lets the mass of a cell move inside it without diffusion and
+//! makes the flux across an edge use the reconstructed edge density. The
+//! measured figures are in `validation/README.md`. [`Scheme::FixedPivot`]
+//! (Kumar & Ramkrishna 1996) is kept on the same tables as a cross-check.
+
+use crate::quadrature::gauss_legendre;
+use rayon::prelude::*;
+use smolsed_kernel::{BinKind, Kernel, MassGrid};
+use std::sync::Arc;
+
+/// The birth-term discretisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheme {
+    /// Number and first moment per geometric cell, linear profiles (default).
+    Galerkin,
+    /// Number per bin at its pivot, products split between the two
+    /// neighbouring pivots (Kumar & Ramkrishna 1996).
+    FixedPivot,
+}
+
+/// Number of unknowns per bin (`N`, `S`).
+pub const DOF: usize = 2;
+
+/// The rate equations on one grid, with every grid- and kernel-dependent
+/// coefficient precomputed.
+///
+/// State layout: `u[2b] = N_b`, `u[2b + 1] = S_b` for bins `b = 0..n`, then
+/// two sink entries past the top, `u[2n]` = number and `u[2n + 1]` = mass of
+/// the clusters formed above the grid's top edge (zero unless the grid is
+/// capped or has to grow).
+#[derive(Debug, Clone)]
+pub struct Sectional {
+    grid: MassGrid,
+    scheme: Scheme,
+    centre: Vec<f64>,
+    half: Vec<f64>,
+    exact: Vec<bool>,
+    pairs: Vec<Pair>,
+    births: Vec<Birth>,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Pair {
+    i: u32,
+    j: u32,
+    /// First index into `births`; the pair's births run to the next pair's.
+    birth_start: u32,
+    birth_end: u32,
+    /// Coefficients of the collision rate, applied to
+    /// `q = [N_i N_j, N_i S_j, S_i N_j, S_i S_j]`.
+    coll: [f64; 4],
+    /// Loss of `S_i` (test function ξ_i(x)).
+    loss_si: [f64; 4],
+    /// Loss of `S_j` (test function ξ_j(y)).
+    loss_sj: [f64; 4],
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Birth {
+    target: u32,
+    /// Gain of `N_t` (or sink number).
+    n: [f64; 4],
+    /// Gain of `S_t` (or, for the sink, mass).
+    s: [f64; 4],
+}
+
+#[inline(always)]
+fn dot4(a: &[f64; 4], q: &[f64; 4]) -> f64 {
+    a[0] * q[0] + a[1] * q[1] + a[2] * q[2] + a[3] * q[3]
+}
+
+impl Sectional {
+    /// Builds the tables for `grid` and `kernel` (cell pairs in parallel).
+    pub fn new(grid: MassGrid, kernel: Arc<dyn Kernel>, scheme: Scheme) -> Self {
+        let bins = grid.bins();
+        let n = bins.len();
+        let centre: Vec<f64> = bins.iter().map(|b| b.pivot).collect();
+        let half: Vec<f64> = bins.iter().map(|b| 0.5 * b.width()).collect();
+        let exact: Vec<bool> = bins
+            .iter()
+            .map(|b| b.kind == BinKind::Exact || scheme == Scheme::FixedPivot)
+            .collect();
+        let edges: Vec<f64> = bins
+            .iter()
+            .map(|b| b.lo)
+            .chain(std::iter::once(grid.top()))
+            .collect();
+        let builder = TableBuilder {
+            grid: &grid,
+            kernel: kernel.as_ref(),
+            scheme,
+            centre: &centre,
+            half: &half,
+            exact: &exact,
+            edges: &edges,
+        };
+        let rows: Vec<(Vec<Pair>, Vec<Birth>)> =
+            (0..n).into_par_iter().map(|j| builder.row(j)).collect();
+        let mut pairs = Vec::with_capacity(n * (n + 1) / 2);
+        let mut births = Vec::new();
+        for (row_pairs, row_births) in rows {
+            let offset = births.len() as u32;
+            pairs.extend(row_pairs.into_iter().map(|mut p| {
+                p.birth_start += offset;
+                p.birth_end += offset;
+                p
+            }));
+            births.extend(row_births);
+        }
+        Sectional {
+            grid,
+            scheme,
+            centre,
+            half,
+            exact,
+            pairs,
+            births,
+        }
+    }
+
+    /// The grid the tables were built for.
+    pub fn grid(&self) -> &MassGrid {
+        &self.grid
+    }
+
+    /// The birth-term discretisation.
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+
+    /// Number of bins.
+    pub fn n_bins(&self) -> usize {
+        self.centre.len()
+    }
+
+    /// Length of the state vector: two unknowns per bin plus the two sinks.
+    pub fn dim(&self) -> usize {
+        DOF * (self.n_bins() + 1)
+    }
+
+    /// Number of cell pairs the right-hand side visits.
+    pub fn n_pairs(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// Whether bin `b` holds a single mass (its `S` is identically zero).
+    pub fn is_point(&self, b: usize) -> bool {
+        self.exact[b]
+    }
+
+    /// Right-hand side `du = f(u)` of the sectional equations.
+    pub fn rhs(&self, u: &[f64], du: &mut [f64]) {
+        assert_eq!(u.len(), self.dim());
+        assert_eq!(du.len(), self.dim());
+        du.fill(0.0);
+        for p in &self.pairs {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let (ni, si, nj, sj) = (u[2 * i], u[2 * i + 1], u[2 * j], u[2 * j + 1]);
+            let q = [ni * nj, ni * sj, si * nj, si * sj];
+            let c = dot4(&p.coll, &q);
+            du[2 * i] -= c;
+            du[2 * j] -= c;
+            du[2 * i + 1] -= dot4(&p.loss_si, &q);
+            du[2 * j + 1] -= dot4(&p.loss_sj, &q);
+            for b in &self.births[p.birth_start as usize..p.birth_end as usize] {
+                let t = b.target as usize;
+                du[2 * t] += dot4(&b.n, &q);
+                du[2 * t + 1] += dot4(&b.s, &q);
+            }
+        }
+    }
+
+    /// Analytic Jacobian `∂f/∂u`, written column-major into `jac`
+    /// (`dim × dim`, entry `(r, c)` at `jac[c·dim + r]`).
+    pub fn jacobian(&self, u: &[f64], jac: &mut [f64]) {
+        let d = self.dim();
+        assert_eq!(u.len(), d);
+        assert_eq!(jac.len(), d * d);
+        jac.fill(0.0);
+        for p in &self.pairs {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let (ni, si, nj, sj) = (u[2 * i], u[2 * i + 1], u[2 * j], u[2 * j + 1]);
+            let cols = [2 * i, 2 * i + 1, 2 * j, 2 * j + 1];
+            // ∂(a·q)/∂(N_i, S_i, N_j, S_j)
+            let grad = |a: &[f64; 4]| {
+                [
+                    a[0] * nj + a[1] * sj,
+                    a[2] * nj + a[3] * sj,
+                    a[0] * ni + a[2] * si,
+                    a[1] * ni + a[3] * si,
+                ]
+            };
+            let mut add = |row: usize, a: &[f64; 4], sign: f64| {
+                let g = grad(a);
+                for (col, gk) in cols.iter().zip(g) {
+                    jac[col * d + row] += sign * gk;
+                }
+            };
+            add(2 * i, &p.coll, -1.0);
+            add(2 * j, &p.coll, -1.0);
+            add(2 * i + 1, &p.loss_si, -1.0);
+            add(2 * j + 1, &p.loss_sj, -1.0);
+            for b in &self.births[p.birth_start as usize..p.birth_end as usize] {
+                let t = b.target as usize;
+                add(2 * t, &b.n, 1.0);
+                add(2 * t + 1, &b.s, 1.0);
+            }
+        }
+    }
+
+    /// Mass of bin `b` in state `u`: `c N + h S` (the sink entry `b = n`
+    /// holds its mass directly).
+    #[inline]
+    pub fn bin_mass(&self, u: &[f64], b: usize) -> f64 {
+        if b == self.n_bins() {
+            return u[2 * b + 1];
+        }
+        self.centre[b] * u[2 * b] + self.half[b] * u[2 * b + 1]
+    }
+
+    /// Moment `M_p = ∫ x^p n(x) dx` of the state on the grid (sinks excluded),
+    /// integrating each cell's linear profile exactly for integer `p ≤ 6`.
+    pub fn moment(&self, u: &[f64], p: f64) -> f64 {
+        let mut total = 0.0;
+        for b in 0..self.n_bins() {
+            let (nb, sb) = (u[2 * b], u[2 * b + 1]);
+            if self.exact[b] {
+                total += nb * self.centre[b].powf(p);
+            } else {
+                let (c, h) = (self.centre[b], self.half[b]);
+                gauss_legendre(-1.0, 1.0, |xi, w| {
+                    total += w * 0.5 * (nb + 3.0 * sb * xi) * (c + h * xi).powf(p);
+                });
+            }
+        }
+        total
+    }
+
+    /// Integer moments `(M0, M1, M2)` in one pass.
+    pub fn moments012(&self, u: &[f64]) -> [f64; 3] {
+        let mut m = [0.0; 3];
+        for b in 0..self.n_bins() {
+            let (nb, sb) = (u[2 * b], u[2 * b + 1]);
+            let (c, h) = (self.centre[b], self.half[b]);
+            m[0] += nb;
+            m[1] += c * nb + h * sb;
+            m[2] += if self.exact[b] {
+                c * c * nb
+            } else {
+                nb * (c * c + h * h / 3.0) + 2.0 * c * h * sb
+            };
+        }
+        m
+    }
+
+    /// Number and mass that left the top of the grid (the sink entries).
+    pub fn lost(&self, u: &[f64]) -> (f64, f64) {
+        let n = self.n_bins();
+        (u[2 * n], u[2 * n + 1])
+    }
+}
+
+struct TableBuilder<'a> {
+    grid: &'a MassGrid,
+    kernel: &'a dyn Kernel,
+    scheme: Scheme,
+    centre: &'a [f64],
+    half: &'a [f64],
+    exact: &'a [bool],
+    edges: &'a [f64],
+}
+
+/// Accumulates the bilinear coefficients of one cell pair.
+struct PairAccumulator {
+    pair: Pair,
+    births: Vec<Birth>,
+}
+
+impl PairAccumulator {
+    fn birth(&mut self, target: u32) -> &mut Birth {
+        if let Some(k) = self.births.iter().position(|b| b.target == target) {
+            &mut self.births[k]
+        } else {
+            self.births.push(Birth {
+                target,
+                ..Default::default()
+            });
+            self.births.last_mut().unwrap()
+        }
+    }
+}
+
+impl TableBuilder<'_> {
+    /// All pairs `(i, j)` with `i ≤ j` for one `j`.
+    fn row(&self, j: usize) -> (Vec<Pair>, Vec<Birth>) {
+        let mut pairs = Vec::with_capacity(j + 1);
+        let mut births = Vec::new();
+        for i in 0..=j {
+            let acc = self.pair(i, j);
+            let mut pair = acc.pair;
+            pair.birth_start = births.len() as u32;
+            births.extend(acc.births.into_iter().filter(|b| {
+                b.n.iter().chain(b.s.iter()).any(|&v| v != 0.0)
+            }));
+            pair.birth_end = births.len() as u32;
+            let empty = pair.coll.iter().all(|&v| v == 0.0)
+                && pair.birth_start == pair.birth_end
+                && pair.loss_si.iter().chain(pair.loss_sj.iter()).all(|&v| v == 0.0);
+            if !empty {
+                pairs.push(pair);
+            }
+        }
+        (pairs, births)
+    }
+
+    /// Basis values `(φ_N, φ_S)` of bin `b` at mass `x` (for a cell; a point
+    /// bin is handled by its delta weight).
+    #[inline]
+    fn basis(&self, b: usize, x: f64) -> [f64; 2] {
+        if self.exact[b] {
+            [1.0, 0.0]
+        } else {
+            let h = self.half[b];
+            let xi = (x - self.centre[b]) / h;
+            [0.5 / h, 1.5 * xi / h]
+        }
+    }
+
+    #[inline]
+    fn xi(&self, b: usize, x: f64) -> f64 {
+        if self.exact[b] {
+            0.0
+        } else {
+            (x - self.centre[b]) / self.half[b]
+        }
+    }
+
+    /// Target bin of a product of mass `z`; `n` (the sink) above the top.
+    fn target(&self, z: f64) -> usize {
+        self.grid.locate(z).unwrap_or(self.centre.len())
+    }
+
+    /// Points of quadrature over bin `b` split at `breaks`: calls `f(x, w)`.
+    fn integrate_bin(&self, b: usize, breaks: &[f64], mut f: impl FnMut(f64, f64)) {
+        if self.exact[b] {
+            f(self.centre[b], 1.0);
+            return;
+        }
+        let (lo, hi) = (self.centre[b] - self.half[b], self.centre[b] + self.half[b]);
+        let mut pts: Vec<f64> = breaks
+            .iter()
+            .copied()
+            .filter(|&x| x > lo && x < hi)
+            .collect();
+        pts.push(lo);
+        pts.push(hi);
+        pts.sort_by(f64::total_cmp);
+        pts.dedup();
+        for w in pts.windows(2) {
+            if w[1] - w[0] > 1e-14 * hi {
+                gauss_legendre(w[0], w[1], &mut f);
+            }
+        }
+    }
+
+    /// Edges strictly inside `(a, b)`.
+    fn edges_in(&self, a: f64, b: f64) -> &[f64] {
+        let s = self.edges.partition_point(|&e| e <= a);
+        let t = self.edges.partition_point(|&e| e < b);
+        &self.edges[s..t.max(s)]
+    }
+
+    fn pair(&self, i: usize, j: usize) -> PairAccumulator {
+        let mut acc = PairAccumulator {
+            pair: Pair {
+                i: i as u32,
+                j: j as u32,
+                ..Default::default()
+            },
+            births: Vec::with_capacity(4),
+        };
+        let w = if i == j { 0.5 } else { 1.0 };
+        if self.scheme == Scheme::FixedPivot {
+            self.fixed_pivot_pair(i, j, w, &mut acc);
+            return acc;
+        }
+        let (li, hi_i) = (self.centre[i] - self.half[i], self.centre[i] + self.half[i]);
+        let (lj, hj) = (self.centre[j] - self.half[j], self.centre[j] + self.half[j]);
+        // Breakpoints of the outer (x) integral: where a target edge e meets
+        // a corner of cell j, x = e − l_j or x = e − h_j.
+        let (xlo, xhi) = if self.exact[i] {
+            (self.centre[i], self.centre[i])
+        } else {
+            (li, hi_i)
+        };
+        let (ylo, yhi) = if self.exact[j] {
+            (self.centre[j], self.centre[j])
+        } else {
+            (lj, hj)
+        };
+        let outer_breaks: Vec<f64> = self
+            .edges_in(xlo + ylo - 1e-12, xhi + yhi + 1e-12)
+            .iter()
+            .flat_map(|&e| [e - ylo, e - yhi])
+            .collect();
+        let mut inner_breaks: Vec<f64> = Vec::with_capacity(8);
+        self.integrate_bin(i, &outer_breaks, |x, wx| {
+            let phi_i = self.basis(i, x);
+            let xi_i = self.xi(i, x);
+            inner_breaks.clear();
+            inner_breaks.extend(self.edges_in(x + ylo, x + yhi).iter().map(|&e| e - x));
+            inner_breaks.push(x); // kink of |x^a − y^a| on the diagonal
+            // inner integral, one target per sub-interval
+            self.integrate_bin(j, &inner_breaks, |y, wy| {
+                let k = self.kernel.rate(x, y);
+                if k == 0.0 {
+                    return;
+                }
+                let phi_j = self.basis(j, y);
+                let z = x + y;
+                let f = w * wx * wy * k;
+                let q = [
+                    f * phi_i[0] * phi_j[0],
+                    f * phi_i[0] * phi_j[1],
+                    f * phi_i[1] * phi_j[0],
+                    f * phi_i[1] * phi_j[1],
+                ];
+                let xi_j = self.xi(j, y);
+                for m in 0..4 {
+                    acc.pair.coll[m] += q[m];
+                    acc.pair.loss_si[m] += q[m] * xi_i;
+                    acc.pair.loss_sj[m] += q[m] * xi_j;
+                }
+                let t = self.target(z);
+                let sink = t == self.centre.len();
+                let second = if sink { z } else { self.xi(t, z) };
+                let b = acc.birth(t as u32);
+                for m in 0..4 {
+                    b.n[m] += q[m];
+                    b.s[m] += q[m] * second;
+                }
+            });
+        });
+        acc
+    }
+
+    /// Fixed pivot: a product `x_i + x_j` between pivots `x_t ≤ z < x_{t+1}`
+    /// is shared so that number and mass are conserved.
+    fn fixed_pivot_pair(&self, i: usize, j: usize, w: f64, acc: &mut PairAccumulator) {
+        let (xi, xj) = (self.centre[i], self.centre[j]);
+        let k = w * self.kernel.rate(xi, xj);
+        acc.pair.coll[0] = k;
+        let z = xi + xj;
+        let n = self.centre.len();
+        let t = self.centre.partition_point(|&c| c <= z);
+        if t == 0 {
+            unreachable!("products are heavier than the lightest pivot");
+        }
+        let lower = t - 1;
+        if self.centre[lower] == z {
+            acc.birth(lower as u32).n[0] += k;
+        } else if t < n {
+            let (a, b) = (self.centre[lower], self.centre[t]);
+            let frac = (b - z) / (b - a);
+            acc.birth(lower as u32).n[0] += frac * k;
+            acc.birth(t as u32).n[0] += (1.0 - frac) * k;
+        } else {
+            let sink = acc.birth(n as u32);
+            sink.n[0] += k;
+            sink.s[0] += k * z;
+        }
+    }
+}

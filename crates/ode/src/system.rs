@@ -1,0 +1,44 @@
+//! The interface between a problem and the integrators.
+
+/// An autonomous system `du/dt = f(u)` with an analytic Jacobian.
+pub trait OdeSystem {
+    /// Length of the state vector.
+    fn dim(&self) -> usize;
+    /// `du = f(u)`.
+    fn rhs(&self, u: &[f64], du: &mut [f64]);
+    /// `jac = ∂f/∂u`, column-major (`jac[c·dim + r] = ∂f_r/∂u_c`).
+    fn jacobian(&self, u: &[f64], jac: &mut [f64]);
+}
+
+impl OdeSystem for crate::Sectional {
+    fn dim(&self) -> usize {
+        crate::Sectional::dim(self)
+    }
+    fn rhs(&self, u: &[f64], du: &mut [f64]) {
+        crate::Sectional::rhs(self, u, du)
+    }
+    fn jacobian(&self, u: &[f64], jac: &mut [f64]) {
+        crate::Sectional::jacobian(self, u, jac)
+    }
+}
+
+/// Work counters of an integration, returned with every solution.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps (error too large).
+    pub rejected_steps: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: usize,
+    /// Jacobian evaluations.
+    pub jacobian_evals: usize,
+    /// LU factorisations of the iteration matrix.
+    pub lu_factorisations: usize,
+    /// Times the grid grew at its top.
+    pub grid_growths: usize,
+    /// Wall time of the integration in seconds (tables included).
+    pub wall_seconds: f64,
+    /// Wall time spent building pair tables, in seconds.
+    pub table_seconds: f64,
+}
