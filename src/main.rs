@@ -1,1 +1,65 @@
-fn main(){}
+//! `smolsed`: kinetics of aggregation by differential sedimentation.
+//!
+//! `smolsed run` integrates the Smoluchowski rate equations for the kernel of
+//! Westbrook, Ball, Field & Heymsfield (Phys. Rev. E 70, 021403, 2004) and
+//! writes `run.json`, `moments.csv` and `distribution.csv` into a run
+//! directory. `smolsed` with no subcommand runs the paper's case.
+
+mod config;
+mod output;
+mod run;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Kinetics of irreversible aggregation by differential sedimentation.
+#[derive(Debug, Parser)]
+#[command(name = "smolsed", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Integrate the mean-field rate equations (paper eq. 6) and write a run directory.
+    Run(Box<config::RunArgs>),
+}
+
+/// An error in what the user asked for (exit code 2), as opposed to a
+/// numerical failure of a valid run (exit code 1).
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// Shorthand for a usage error.
+pub fn usage(msg: impl Into<String>) -> anyhow::Error {
+    anyhow::Error::new(UsageError(msg.into()))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Run(args)) => run::run(*args),
+        None => run::run(config::RunArgs::default()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let msg = format!("{e:#}").replace('\n', " ");
+            eprintln!("error: {msg}");
+            if e.downcast_ref::<UsageError>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

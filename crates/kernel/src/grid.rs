@@ -182,7 +182,7 @@ impl MassGrid {
     /// Index of the bin holding mass `m`, or `None` above the top (or below ½).
     /// A mass exactly on an edge belongs to the bin above it.
     pub fn locate(&self, m: f64) -> Option<usize> {
-        if !(m >= 0.5) || m >= self.top() {
+        if m.is_nan() || m < 0.5 || m >= self.top() {
             return None;
         }
         // bins are sorted and contiguous: find the first bin with hi > m

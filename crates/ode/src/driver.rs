@@ -289,7 +289,7 @@ pub fn solve(
         } else {
             f64::INFINITY
         };
-        if !(en <= 1.0) {
+        if en.is_nan() || en > 1.0 {
             stats.rejected_steps += 1;
             h *= controller.reject(en);
             if h < 1e-14 * t.max(1e-3) {
@@ -309,7 +309,9 @@ pub fn solve(
             // refine with real steps (secant on s(step(h')) − target)
             let (mut ha, mut ga) = (h, weight_average(&sys, &y1) - target);
             for _ in 0..6 {
-                stepper.step(&sys, &y, &f0, h_star, &mut y1, &mut err, &mut f1, &mut stats);
+                stepper.step(
+                    &sys, &y, &f0, h_star, &mut y1, &mut err, &mut f1, &mut stats,
+                );
                 let g = weight_average(&sys, &y1) - target;
                 if g.abs() <= 1e-12 * target || ga == g {
                     break;

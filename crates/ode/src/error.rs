@@ -7,7 +7,9 @@ pub enum OdeError {
     #[error("step size underflow at t = {t:.6e}: h = {h:.3e} (error norm {err_norm:.3e})")]
     StepSizeTooSmall { t: f64, h: f64, err_norm: f64 },
     /// A bin count went negative beyond the tolerance.
-    #[error("negative density in bin {bin} (mass {mass:.4e}) at t = {t:.6e}: count {value:.3e} < -{tolerance:.1e}")]
+    #[error(
+        "negative density in bin {bin} (mass {mass:.4e}) at t = {t:.6e}: count {value:.3e} < -{tolerance:.1e}"
+    )]
     NegativeDensity {
         bin: usize,
         mass: f64,
@@ -16,7 +18,9 @@ pub enum OdeError {
         tolerance: f64,
     },
     /// Total mass (on the grid plus past its top) drifted from its initial value.
-    #[error("mass not conserved at t = {t:.6e}: relative drift {drift:.3e} exceeds {tolerance:.1e}")]
+    #[error(
+        "mass not conserved at t = {t:.6e}: relative drift {drift:.3e} exceeds {tolerance:.1e}"
+    )]
     MassNotConserved { t: f64, drift: f64, tolerance: f64 },
     /// The solution became non-finite (for example a singular iteration matrix).
     #[error("non-finite solution at t = {t:.6e} with step h = {h:.3e}")]

@@ -79,6 +79,8 @@ pub struct Sectional {
     exact: Vec<bool>,
     pairs: Vec<Pair>,
     births: Vec<Birth>,
+    /// Scratch for the limited state (no allocation per call).
+    limited_state: std::cell::RefCell<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -157,6 +159,7 @@ impl Sectional {
             exact,
             pairs,
             births,
+            limited_state: std::cell::RefCell::new(Vec::new()),
         }
     }
 
@@ -190,14 +193,43 @@ impl Sectional {
         self.exact[b]
     }
 
-    /// Right-hand side `du = f(u)` of the sectional equations.
+    /// The limited first moments `S̃_b = clamp(S_b, −N_b/3, N_b/3)` (zero for
+    /// `N_b ≤ 0`) used in every collision integral, with their derivatives
+    /// `(∂S̃/∂N, ∂S̃/∂S)`. The clamp keeps each linear profile non-negative
+    /// (the positivity limiter of Zhang & Shu 2010 in moment form), so
+    /// births are never negative; it is inactive wherever the density is
+    /// smooth on the scale of a cell. Births and losses use the same S̃, so
+    /// number and mass stay exactly conserved.
+    #[inline]
+    fn limited(n: f64, s: f64) -> (f64, f64, f64) {
+        if n <= 0.0 {
+            (0.0, 0.0, 0.0)
+        } else if 3.0 * s > n {
+            (n / 3.0, 1.0 / 3.0, 0.0)
+        } else if -3.0 * s > n {
+            (-n / 3.0, -1.0 / 3.0, 0.0)
+        } else {
+            (s, 0.0, 1.0)
+        }
+    }
+
+    /// Right-hand side `du = f(u)` of the sectional equations. `du` also
+    /// serves as scratch for the limited moments before it is filled.
     pub fn rhs(&self, u: &[f64], du: &mut [f64]) {
         assert_eq!(u.len(), self.dim());
         assert_eq!(du.len(), self.dim());
+        // the limited state, written into the odd slots of a local copy-free
+        // view: v[2b] = N_b, v[2b+1] = S̃_b
+        let mut v = self.limited_state.borrow_mut();
+        v.resize(u.len(), 0.0);
+        for b in 0..self.n_bins() {
+            v[2 * b] = u[2 * b];
+            v[2 * b + 1] = Self::limited(u[2 * b], u[2 * b + 1]).0;
+        }
         du.fill(0.0);
         for p in &self.pairs {
             let (i, j) = (p.i as usize, p.j as usize);
-            let (ni, si, nj, sj) = (u[2 * i], u[2 * i + 1], u[2 * j], u[2 * j + 1]);
+            let (ni, si, nj, sj) = (v[2 * i], v[2 * i + 1], v[2 * j], v[2 * j + 1]);
             let q = [ni * nj, ni * sj, si * nj, si * sj];
             let c = dot4(&p.coll, &q);
             du[2 * i] -= c;
@@ -213,23 +245,34 @@ impl Sectional {
     }
 
     /// Analytic Jacobian `∂f/∂u`, written column-major into `jac`
-    /// (`dim × dim`, entry `(r, c)` at `jac[c·dim + r]`).
+    /// (`dim × dim`, entry `(r, c)` at `jac[c·dim + r]`), including the
+    /// derivative of the slope limiter.
     pub fn jacobian(&self, u: &[f64], jac: &mut [f64]) {
         let d = self.dim();
         assert_eq!(u.len(), d);
         assert_eq!(jac.len(), d * d);
+        let nb = self.n_bins();
+        let lim: Vec<(f64, f64, f64)> = (0..nb)
+            .map(|b| Self::limited(u[2 * b], u[2 * b + 1]))
+            .collect();
         jac.fill(0.0);
         for p in &self.pairs {
             let (i, j) = (p.i as usize, p.j as usize);
-            let (ni, si, nj, sj) = (u[2 * i], u[2 * i + 1], u[2 * j], u[2 * j + 1]);
+            let (ni, nj) = (u[2 * i], u[2 * j]);
+            let (si, dsi_dn, dsi_ds) = lim[i];
+            let (sj, dsj_dn, dsj_ds) = lim[j];
             let cols = [2 * i, 2 * i + 1, 2 * j, 2 * j + 1];
-            // ∂(a·q)/∂(N_i, S_i, N_j, S_j)
+            // ∂(a·q)/∂(N_i, S_i, N_j, S_j) through the limited moments
             let grad = |a: &[f64; 4]| {
+                let g_ni = a[0] * nj + a[1] * sj;
+                let g_si = a[2] * nj + a[3] * sj;
+                let g_nj = a[0] * ni + a[2] * si;
+                let g_sj = a[1] * ni + a[3] * si;
                 [
-                    a[0] * nj + a[1] * sj,
-                    a[2] * nj + a[3] * sj,
-                    a[0] * ni + a[2] * si,
-                    a[1] * ni + a[3] * si,
+                    g_ni + g_si * dsi_dn,
+                    g_si * dsi_ds,
+                    g_nj + g_sj * dsj_dn,
+                    g_sj * dsj_ds,
                 ]
             };
             let mut add = |row: usize, a: &[f64; 4], sign: f64| {
@@ -341,13 +384,19 @@ impl TableBuilder<'_> {
             let acc = self.pair(i, j);
             let mut pair = acc.pair;
             pair.birth_start = births.len() as u32;
-            births.extend(acc.births.into_iter().filter(|b| {
-                b.n.iter().chain(b.s.iter()).any(|&v| v != 0.0)
-            }));
+            births.extend(
+                acc.births
+                    .into_iter()
+                    .filter(|b| b.n.iter().chain(b.s.iter()).any(|&v| v != 0.0)),
+            );
             pair.birth_end = births.len() as u32;
             let empty = pair.coll.iter().all(|&v| v == 0.0)
                 && pair.birth_start == pair.birth_end
-                && pair.loss_si.iter().chain(pair.loss_sj.iter()).all(|&v| v == 0.0);
+                && pair
+                    .loss_si
+                    .iter()
+                    .chain(pair.loss_sj.iter())
+                    .all(|&v| v == 0.0);
             if !empty {
                 pairs.push(pair);
             }

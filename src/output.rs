@@ -1,0 +1,71 @@
+//! Run directories and files that are either complete or absent.
+
+use crate::usage;
+use anyhow::Context;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Creates the output directory: `out` if given (refusing a non-empty one
+/// unless `force`), else a new `runs/run-NNNN` that no earlier run used.
+pub fn prepare_run_dir(out: Option<&Path>, force: bool) -> anyhow::Result<PathBuf> {
+    match out {
+        Some(dir) => {
+            if dir.exists() {
+                if !dir.is_dir() {
+                    return Err(usage(format!(
+                        "output path {} exists and is not a directory",
+                        dir.display()
+                    )));
+                }
+                let non_empty = std::fs::read_dir(dir)
+                    .with_context(|| format!("cannot read {}", dir.display()))?
+                    .next()
+                    .is_some();
+                if non_empty && !force {
+                    return Err(usage(format!(
+                        "output directory {} is not empty (use --force to overwrite)",
+                        dir.display()
+                    )));
+                }
+            } else {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("cannot create {}", dir.display()))?;
+            }
+            Ok(dir.to_path_buf())
+        }
+        None => {
+            let root = Path::new("runs");
+            std::fs::create_dir_all(root).context("cannot create runs/")?;
+            for k in 1..1_000_000 {
+                let dir = root.join(format!("run-{k:04}"));
+                match std::fs::create_dir(&dir) {
+                    Ok(()) => return Ok(dir),
+                    Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                    Err(e) => return Err(e).context(format!("cannot create {}", dir.display())),
+                }
+            }
+            anyhow::bail!("no free run directory under runs/")
+        }
+    }
+}
+
+/// Writes `name` in `dir` through a hidden temporary file renamed into place,
+/// so an interrupted run never leaves a half-written file under the real name.
+pub fn write_atomic(
+    dir: &Path,
+    name: &str,
+    fill: impl FnOnce(&mut dyn Write) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let tmp = dir.join(format!(".{name}.partial"));
+    let path = dir.join(name);
+    {
+        let file = std::fs::File::create(&tmp)
+            .with_context(|| format!("cannot create {}", tmp.display()))?;
+        let mut w = std::io::BufWriter::new(file);
+        fill(&mut w)?;
+        w.flush()?;
+        w.get_ref().sync_all().ok();
+    }
+    std::fs::rename(&tmp, &path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
