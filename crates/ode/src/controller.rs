@@ -1,15 +1,20 @@
 //! Step-size control from the scaled error norm.
 
-/// The weighted RMS norm of the error estimate,
-/// `sqrt(mean((e_i / (atol + rtol·max(|y0_i|, |y1_i|)))²))`.
+/// The weighted max norm of the error estimate,
+/// `max_i |e_i| / (atol + rtol·max(|y0_i|, |y1_i|))`. A max norm rather than
+/// an RMS: with hundreds of bins, an RMS would let the error of one bin
+/// exceed the tolerance by √dim.
 pub fn error_norm(err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f64) -> f64 {
-    let mut sum = 0.0;
+    let mut worst = 0.0f64;
     for ((e, a), b) in err.iter().zip(y0).zip(y1) {
         let scale = atol + rtol * a.abs().max(b.abs());
-        let r = e / scale;
-        sum += r * r;
+        let r = (e / scale).abs();
+        if r.is_nan() {
+            return f64::NAN;
+        }
+        worst = worst.max(r);
     }
-    (sum / err.len() as f64).sqrt()
+    worst
 }
 
 /// A proportional–integral step controller (Gustafsson 1991) with its own

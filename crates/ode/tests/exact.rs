@@ -1,0 +1,121 @@
+//! The rate equations against the exact solutions of the constant, sum and
+//! product kernels (DESIGN.md), on the fully discrete grid and on hybrid grids.
+
+mod common;
+use common::*;
+use smolsed_kernel::GridSpec;
+use smolsed_ode::{Init, Method, Outputs};
+
+fn discrete(m: u64) -> GridSpec {
+    GridSpec {
+        exact_below: m,
+        bins_per_decade: 10,
+        max_mass: Some(m as f64),
+    }
+}
+
+/// On the fully discrete grid every n_k above 1e-12·n0 is within 10×rtol of
+/// the exact value, for both integrators.
+#[test]
+fn fully_discrete_grid_matches_exact_densities() {
+    let rtol = 1e-8;
+    let lnf = ln_factorials(1000);
+    // the explicit method on larger systems, the implicit one on smaller
+    // (its dense LU grows as M³)
+    let explicit = vec![
+        (Exact::Constant, 200, vec![2.0, 10.0], 1.0),
+        (Exact::Sum, 300, vec![0.5, 1.0], 1.0),
+        (Exact::Product, 200, vec![0.25, 0.5], 1.0),
+        (Exact::Constant, 200, vec![5.0], 2.0),
+        (Exact::Sum, 300, vec![0.5], 2.0),
+    ];
+    let implicit = vec![
+        (Exact::Constant, 120, vec![1.0, 5.0], 1.0),
+        (Exact::Sum, 120, vec![0.25, 0.5], 1.0),
+        (Exact::Product, 120, vec![0.1, 0.25], 1.0),
+        (Exact::Sum, 120, vec![0.25], 2.0),
+    ];
+    for (method, cases) in [(Method::Dopri54, explicit), (Method::Rodas4, implicit)] {
+        for (exact, m, times, n0) in &cases {
+            let sol = run(
+                exact.kernel(),
+                discrete(*m),
+                Init::Monodisperse,
+                *n0,
+                Outputs::Times(times.clone()),
+                method,
+                rtol,
+                1e-20,
+            );
+            assert!(
+                sol.max_mass_drift <= 1e-10,
+                "{exact:?} drift {}",
+                sol.max_mass_drift
+            );
+            for snap in &sol.snapshots {
+                let mut worst: f64 = 0.0;
+                for k in 1..=(*m as usize) {
+                    let e = exact.density(k, snap.t, *n0, &lnf);
+                    if e > 1e-12 * n0 {
+                        let got = snap.state[2 * (k - 1)];
+                        worst = worst.max((got / e - 1.0).abs());
+                    }
+                }
+                assert!(
+                    worst <= 10.0 * rtol,
+                    "{exact:?} {method:?} n0={n0} t={}: worst relative error {worst:.3e}",
+                    snap.t
+                );
+            }
+        }
+    }
+}
+
+fn hybrid(b: u64) -> GridSpec {
+    GridSpec {
+        exact_below: 16,
+        bins_per_decade: b,
+        max_mass: None,
+    }
+}
+
+/// The accuracy targets of the solver issue on the default hybrid grid
+/// layout (K = 16): sum kernel M2 at s = 10⁴ within 1% (B = 20) and 0.3%
+/// (B = 40); constant kernel at 100× mean growth within 0.2% (B = 20);
+/// product kernel at t = 0.8/n0 within 1.5% (B = 20). M0 is exact for these
+/// kernels in a number-conserving scheme, so it must sit at integrator
+/// tolerance.
+#[test]
+fn hybrid_grid_meets_accuracy_targets() {
+    let rtol = 1e-7;
+    // (model, B, outputs, M2 bound)
+    let cases = [
+        (Exact::Sum, 20, Outputs::SValues(vec![1e4]), 0.01),
+        (Exact::Sum, 40, Outputs::SValues(vec![1e4]), 0.003),
+        (Exact::Constant, 20, Outputs::Times(vec![198.0]), 0.002),
+        (Exact::Product, 20, Outputs::Times(vec![0.8]), 0.015),
+    ];
+    for (exact, b, outputs, bound) in cases {
+        let sol = run(
+            exact.kernel(),
+            hybrid(b),
+            Init::Monodisperse,
+            1.0,
+            outputs,
+            Method::Rodas4,
+            rtol,
+            1e-14,
+        );
+        assert!(sol.max_mass_drift <= 1e-10);
+        for (t, e0, e2) in moment_errors(&sol, exact, 1.0) {
+            assert!(
+                e2.abs() <= bound,
+                "{exact:?} B={b} t={t}: M2 error {e2:.3e} > {bound}"
+            );
+            assert!(
+                e0.abs() <= 100.0 * rtol,
+                "{exact:?} B={b} t={t}: M0 error {e0:.3e}"
+            );
+        }
+    }
+}
