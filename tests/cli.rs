@@ -1,0 +1,144 @@
+//! End-to-end tests of the `smolsed` binary: the default run, the file
+//! contract, and the answer to bad input (one line, exit code 2, nothing
+//! written).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn smolsed(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_smolsed"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn default_run_twice_writes_two_run_directories() {
+    let tmp = tempfile::tempdir().unwrap();
+    for k in 1..=2 {
+        let o = smolsed(tmp.path(), &[]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let dir = tmp.path().join(format!("runs/run-{k:04}"));
+        for f in ["run.json", "moments.csv", "distribution.csv"] {
+            assert!(dir.join(f).is_file(), "{f} missing in {}", dir.display());
+        }
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(stdout.contains(&format!("run-{k:04}")));
+    }
+    let dir = tmp.path().join("runs/run-0001");
+    let moments = std::fs::read_to_string(dir.join("moments.csv")).unwrap();
+    let mut lines = moments.lines();
+    assert!(lines.next().unwrap().starts_with("t,m0,m1,m2,s"));
+    let s: Vec<f64> = lines
+        .map(|l| l.split(',').nth(4).unwrap().parse().unwrap())
+        .collect();
+    let expect = [20.0, 50.0, 150.0, 400.0, 1000.0];
+    assert_eq!(s.len(), expect.len());
+    for (a, b) in s.iter().zip(expect) {
+        assert!((a / b - 1.0).abs() < 1e-9, "s = {a}, wanted {b}");
+    }
+    let dist = std::fs::read_to_string(dir.join("distribution.csv")).unwrap();
+    assert!(dist.starts_with("t,bin,m_lo,m_hi,m,count,density"));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    assert_eq!(meta["engine"], "ode");
+    assert!(meta["conservation"]["max_relative_mass_drift"].as_f64().unwrap() < 1e-10);
+    assert!(meta["solver"]["stats"]["steps"].as_u64().unwrap() > 0);
+    // no temporary files left behind
+    assert!(std::fs::read_dir(&dir).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .starts_with('.')));
+}
+
+#[test]
+fn config_file_is_read_and_a_flag_beats_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(
+        tmp.path().join("c.toml"),
+        "kernel = \"sum\"\ninit = \"monodisperse\"\ntimes = [0.5, 1.0]\nbins-per-decade = 10\n",
+    )
+    .unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &["run", "--config", "c.toml", "--times", "0.25", "--out", "o"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let moments = std::fs::read_to_string(tmp.path().join("o/moments.csv")).unwrap();
+    assert_eq!(moments.lines().count(), 2, "one output at t = 0.25");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("o/run.json")).unwrap())
+            .unwrap();
+    assert_eq!(meta["kernel"]["name"], "sum");
+    assert_eq!(meta["grid"]["bins_per_decade"], 10);
+}
+
+#[test]
+fn existing_output_is_refused_without_force_and_kept_intact() {
+    let tmp = tempfile::tempdir().unwrap();
+    let args = ["run", "--s-values", "5", "--out", "o"];
+    assert!(smolsed(tmp.path(), &args).status.success());
+    let before = std::fs::read(tmp.path().join("o/moments.csv")).unwrap();
+    let o = smolsed(tmp.path(), &args);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not empty"));
+    assert_eq!(std::fs::read(tmp.path().join("o/moments.csv")).unwrap(), before);
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    assert!(smolsed(tmp.path(), &forced).status.success());
+}
+
+#[test]
+fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("bad.toml"), "kernel = \n").unwrap();
+    std::fs::write(tmp.path().join("typo.toml"), "bins_per_decade = 20\n").unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["--alpha", "NaN"], "alpha"),
+        (&["--alpha", "-0.5"], "alpha"),
+        (&["--df", "1.0"], "fractal dimension"),
+        (&["--df", "0.5"], "fractal dimension"),
+        (&["--n0", "0"], "n0"),
+        (&["--n0", "-1"], "n0"),
+        (&["--kernel", "brownian"], "unknown kernel"),
+        (&["--method", "euler"], "unknown method"),
+        (&["--scheme", "magic"], "unknown scheme"),
+        (&["--init", "spheres"], "unknown init"),
+        (&["--kernel", "sum", "--init", "monodisperse", "--times", "1,0.5"], "increasing"),
+        (&["--kernel", "sum", "--init", "monodisperse", "--times", ""], "times"),
+        (&["--s-values", "1.2,20"], "below the initial s"),
+        (&["--s-values", "20,10"], "increasing"),
+        (&["--max-mass", "100", "--s-values", "200"], "cannot be reached"),
+        (&["--kernel", "product", "--init", "monodisperse", "--times", "1.5"], "gels"),
+        (&["--init", "monodisperse"], "never evolves"),
+        (&["--rtol", "0"], "rtol"),
+        (&["--atol", "-1"], "atol"),
+        (&["--bins-per-decade", "0"], "bins-per-decade"),
+        (&["--exact-below", "0"], "exact-below"),
+        (&["--config", "missing.toml"], "cannot read config"),
+        (&["--config", "bad.toml"], "malformed config"),
+        (&["--config", "typo.toml"], "unknown field"),
+        (&["--kernel", "sum", "--alpha", "0.5"], "diffsed kernel only"),
+    ];
+    for (args, needle) in cases {
+        let mut full = vec!["run"];
+        full.extend_from_slice(args);
+        full.extend_from_slice(&["--out", "never"]);
+        let o = smolsed(tmp.path(), &full);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line: {err}");
+        assert!(
+            err.to_lowercase().contains(&needle.to_lowercase()),
+            "{args:?}: '{err}' does not mention '{needle}'"
+        );
+        assert!(!tmp.path().join("never").exists(), "{args:?} wrote output");
+        assert!(!tmp.path().join("runs").exists(), "{args:?} wrote output");
+    }
+}
