@@ -11,8 +11,6 @@ use std::path::PathBuf;
 /// Default geometric bins per decade: the cheapest setting that meets the
 /// accuracy targets of `validation/README.md`.
 pub const DEFAULT_BINS_PER_DECADE: u64 = 20;
-/// Default number of exactly resolved integer masses.
-pub const DEFAULT_EXACT_BELOW: u64 = 16;
 /// Default outputs: the paper's s-values (fig. 2) and s = 1000.
 pub const DEFAULT_S_VALUES: [f64; 5] = [20.0, 50.0, 150.0, 400.0, 1000.0];
 
@@ -36,7 +34,7 @@ pub struct RunArgs {
     /// Total initial number per unit volume [default: 1].
     #[arg(long, allow_negative_numbers = true)]
     pub n0: Option<f64>,
-    /// K: integer masses 1..K get a bin each [default: 16].
+    /// K: integer masses 1..K get a bin each [default: 16, more above 40 bins per decade so that no cell is narrower than 1].
     #[arg(long)]
     pub exact_below: Option<u64>,
     /// Geometric bins per decade above K [default: 20].
@@ -51,7 +49,7 @@ pub struct RunArgs {
     /// Output when s = M2/M1 reaches s1,s2,...; the run ends at the last [default: 20,50,150,400,1000].
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub s_values: Option<Vec<f64>>,
-    /// Time integrator: rodas4 (implicit) or dopri54 (explicit) [default: rodas4].
+    /// Time integrator: dopri54 (explicit) or rodas4 (implicit) [default: dopri54, the faster one measured].
     #[arg(long)]
     pub method: Option<String>,
     /// Birth-term scheme: galerkin or fixed-pivot [default: galerkin].
@@ -186,9 +184,12 @@ impl RunConfig {
             ));
         }
         let n0 = finite_positive("n0", args.n0.unwrap_or(1.0))?;
+        let bins_per_decade = args.bins_per_decade.unwrap_or(DEFAULT_BINS_PER_DECADE);
         let grid = GridSpec {
-            exact_below: args.exact_below.unwrap_or(DEFAULT_EXACT_BELOW),
-            bins_per_decade: args.bins_per_decade.unwrap_or(DEFAULT_BINS_PER_DECADE),
+            exact_below: args
+                .exact_below
+                .unwrap_or_else(|| GridSpec::default_exact_below(bins_per_decade)),
+            bins_per_decade,
             max_mass: args.max_mass,
         };
         grid.validate().map_err(|e| usage(e.to_string()))?;

@@ -47,14 +47,21 @@ fn default_run_twice_writes_two_run_directories() {
     let meta: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
     assert_eq!(meta["engine"], "ode");
-    assert!(meta["conservation"]["max_relative_mass_drift"].as_f64().unwrap() < 1e-10);
+    assert!(
+        meta["conservation"]["max_relative_mass_drift"]
+            .as_f64()
+            .unwrap()
+            < 1e-10
+    );
     assert!(meta["solver"]["stats"]["steps"].as_u64().unwrap() > 0);
     // no temporary files left behind
-    assert!(std::fs::read_dir(&dir).unwrap().all(|e| !e
-        .unwrap()
-        .file_name()
-        .to_string_lossy()
-        .starts_with('.')));
+    assert!(
+        std::fs::read_dir(&dir).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .starts_with('.'))
+    );
 }
 
 #[test]
@@ -88,7 +95,10 @@ fn existing_output_is_refused_without_force_and_kept_intact() {
     let o = smolsed(tmp.path(), &args);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("not empty"));
-    assert_eq!(std::fs::read(tmp.path().join("o/moments.csv")).unwrap(), before);
+    assert_eq!(
+        std::fs::read(tmp.path().join("o/moments.csv")).unwrap(),
+        before
+    );
     let mut forced = args.to_vec();
     forced.push("--force");
     assert!(smolsed(tmp.path(), &forced).status.success());
@@ -110,12 +120,38 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
         (&["--method", "euler"], "unknown method"),
         (&["--scheme", "magic"], "unknown scheme"),
         (&["--init", "spheres"], "unknown init"),
-        (&["--kernel", "sum", "--init", "monodisperse", "--times", "1,0.5"], "increasing"),
-        (&["--kernel", "sum", "--init", "monodisperse", "--times", ""], "times"),
+        (
+            &[
+                "--kernel",
+                "sum",
+                "--init",
+                "monodisperse",
+                "--times",
+                "1,0.5",
+            ],
+            "increasing",
+        ),
+        (
+            &["--kernel", "sum", "--init", "monodisperse", "--times", ""],
+            "times",
+        ),
         (&["--s-values", "1.2,20"], "below the initial s"),
         (&["--s-values", "20,10"], "increasing"),
-        (&["--max-mass", "100", "--s-values", "200"], "cannot be reached"),
-        (&["--kernel", "product", "--init", "monodisperse", "--times", "1.5"], "gels"),
+        (
+            &["--max-mass", "100", "--s-values", "200"],
+            "cannot be reached",
+        ),
+        (
+            &[
+                "--kernel",
+                "product",
+                "--init",
+                "monodisperse",
+                "--times",
+                "1.5",
+            ],
+            "gels",
+        ),
         (&["--init", "monodisperse"], "never evolves"),
         (&["--rtol", "0"], "rtol"),
         (&["--atol", "-1"], "atol"),
@@ -124,7 +160,10 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
         (&["--config", "missing.toml"], "cannot read config"),
         (&["--config", "bad.toml"], "malformed config"),
         (&["--config", "typo.toml"], "unknown field"),
-        (&["--kernel", "sum", "--alpha", "0.5"], "diffsed kernel only"),
+        (
+            &["--kernel", "sum", "--alpha", "0.5"],
+            "diffsed kernel only",
+        ),
     ];
     for (args, needle) in cases {
         let mut full = vec!["run"];
@@ -133,7 +172,11 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
         let o = smolsed(tmp.path(), &full);
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line: {err}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{args:?}: not one line: {err}"
+        );
         assert!(
             err.to_lowercase().contains(&needle.to_lowercase()),
             "{args:?}: '{err}' does not mention '{needle}'"

@@ -33,6 +33,15 @@ impl GridSpec {
         Ok(())
     }
 
+    /// The default K for `bins_per_decade` B: at least 16, and large enough
+    /// that the first geometric cell is at least one monomer mass wide,
+    /// `K + ½ ≥ 1/(10^{1/B} − 1)` (narrower cells would hold no integer mass
+    /// and misrepresent the discrete distribution there).
+    pub fn default_exact_below(bins_per_decade: u64) -> u64 {
+        let r = 10f64.powf(1.0 / bins_per_decade.max(1) as f64) - 1.0;
+        ((1.0 / r - 0.5).ceil() as u64).max(16)
+    }
+
     /// Edge `i` of the geometric part, `(K + ½)·10^{i/B}`, computed directly
     /// (not by repeated multiplication) so that a grown grid has the same
     /// edges as one built at full size.
@@ -246,6 +255,19 @@ mod tests {
         assert_eq!(g.locate(g.top()), None);
         assert_eq!(g.locate(0.2), None);
         assert_eq!(g.locate(f64::NAN), None);
+    }
+
+    #[test]
+    fn default_exact_below_keeps_cells_a_monomer_wide() {
+        assert_eq!(GridSpec::default_exact_below(20), 16);
+        for b in [10, 20, 40, 80, 160, 320] {
+            let k = GridSpec::default_exact_below(b);
+            let s = spec(k, b, None);
+            assert!(
+                s.geometric_edge(1) - s.geometric_edge(0) >= 1.0,
+                "B = {b}, K = {k}"
+            );
+        }
     }
 
     #[test]

@@ -73,10 +73,13 @@ pub struct SolverOptions {
 }
 
 impl SolverOptions {
-    /// Defaults for a run with total initial number `n0`.
+    /// Defaults for a run with total initial number `n0`. The explicit method
+    /// is the default because it was measured faster on every validation
+    /// case (validation/README.md): the grid grows only as the distribution
+    /// does, so its top bins never make the system stiff.
     pub fn defaults(n0: f64) -> Self {
         SolverOptions {
-            method: Method::Rodas4,
+            method: Method::Dopri54,
             rtol: 1e-6,
             atol: 1e-12 * n0,
             max_steps: 1_000_000,
@@ -203,6 +206,9 @@ impl Stepper {
         }
     }
 }
+
+/// An uncapped grid never grows past this mass (kernel values would overflow).
+const MAX_GRID_TOP: f64 = 1e15;
 
 /// `s = M2/M1` of a state.
 pub fn weight_average(sys: &Sectional, u: &[f64]) -> f64 {
@@ -349,6 +355,13 @@ pub fn solve(
         let h_next = h * controller.accept(en);
 
         if needs_growth(&sys, &y, options.grow_threshold) {
+            if sys.grid().top() > MAX_GRID_TOP {
+                return Err(OdeError::GridTooLarge {
+                    top: sys.grid().top(),
+                    t,
+                    s: s_now,
+                });
+            }
             let old_n = sys.n_bins();
             let mut grid = sys.grid().clone();
             if grid.grow_to(grid.top() * 10.0) > 0 {

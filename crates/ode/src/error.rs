@@ -28,6 +28,12 @@ pub enum OdeError {
     /// The step budget ran out before the stop condition.
     #[error("step limit {max_steps} reached at t = {t:.6e} (s = {s:.4e})")]
     TooManySteps { max_steps: usize, t: f64, s: f64 },
+    /// The grid kept growing without the run reaching its stop condition
+    /// (a numerically diffusive tail, or an instantly gelling kernel).
+    #[error(
+        "grid top reached {top:.3e} at t = {t:.6e} (s = {s:.4e}) without reaching the stop condition; cap it with --max-mass"
+    )]
+    GridTooLarge { top: f64, t: f64, s: f64 },
     /// Invalid solver options.
     #[error("{0}")]
     InvalidOption(String),
