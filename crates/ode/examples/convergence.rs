@@ -287,13 +287,54 @@ fn tolerance_study() {
     }
 }
 
+/// Least-squares slope −d ln φ/d ln x over bins with x = m/s in [lo, hi].
+fn tau_fit(sol: &Solution, lo: f64, hi: f64) -> (f64, usize) {
+    let snap = sol.snapshots.last().unwrap();
+    let u = sol.state_on_final_grid(snap);
+    let m = sol.system.moments012(&u);
+    let s = m[2] / m[1];
+    let pts: Vec<(f64, f64)> = sol
+        .system
+        .grid()
+        .bins()
+        .iter()
+        .enumerate()
+        .filter_map(|(b, bin)| {
+            let x = bin.pivot / s;
+            let n = u[2 * b];
+            (x >= lo && x <= hi && n > 0.0).then(|| (x.ln(), (s * s * n / bin.width() / m[1]).ln()))
+        })
+        .collect();
+    let k = pts.len() as f64;
+    let (sx, sy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+    let (mx, my) = (sx / k, sy / k);
+    let (sxy, sxx) = pts
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + (p.0 - mx) * (p.1 - my), a.1 + (p.0 - mx).powi(2)));
+    (-sxy / sxx, pts.len())
+}
+
+fn tau_study() {
+    println!("| α | B | K | τ from φ at s = 10⁴, x ∈ [10⁻³, 10⁻²] | bins in window |");
+    println!("|---|---|---|---|---|");
+    for alpha in [0.40, 0.55, 0.65] {
+        let kernel = BuiltinKernel::diffsed(alpha, None).unwrap();
+        for b in [20u64, 40, 80] {
+            let sol = run(kernel, b, Init::Rods, Outputs::SValues(vec![1e4]), Scheme::Galerkin, 1e-8);
+            let (tau, n) = tau_fit(&sol, 1e-3, 1e-2);
+            println!("| {alpha} | {b} | {} | {tau:.4} | {n} |", sol.system.grid().spec().exact_below);
+        }
+    }
+}
+
 fn main() {
     match std::env::args().nth(1).as_deref() {
         Some("exact") => exact_study(),
         Some("diffsed") => diffsed_study(),
         Some("tolerance") => tolerance_study(),
+        Some("tau") => tau_study(),
         _ => {
-            eprintln!("usage: convergence exact|diffsed|tolerance");
+            eprintln!("usage: convergence exact|diffsed|tolerance|tau");
             std::process::exit(2);
         }
     }
