@@ -308,9 +308,9 @@ fn tau_fit(sol: &Solution, lo: f64, hi: f64) -> (f64, usize) {
     let k = pts.len() as f64;
     let (sx, sy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
     let (mx, my) = (sx / k, sy / k);
-    let (sxy, sxx) = pts
-        .iter()
-        .fold((0.0, 0.0), |a, p| (a.0 + (p.0 - mx) * (p.1 - my), a.1 + (p.0 - mx).powi(2)));
+    let (sxy, sxx) = pts.iter().fold((0.0, 0.0), |a, p| {
+        (a.0 + (p.0 - mx) * (p.1 - my), a.1 + (p.0 - mx).powi(2))
+    });
     (-sxy / sxx, pts.len())
 }
 
@@ -320,9 +320,19 @@ fn tau_study() {
     for alpha in [0.40, 0.55, 0.65] {
         let kernel = BuiltinKernel::diffsed(alpha, None).unwrap();
         for b in [20u64, 40, 80] {
-            let sol = run(kernel, b, Init::Rods, Outputs::SValues(vec![1e4]), Scheme::Galerkin, 1e-8);
+            let sol = run(
+                kernel,
+                b,
+                Init::Rods,
+                Outputs::SValues(vec![1e4]),
+                Scheme::Galerkin,
+                1e-8,
+            );
             let (tau, n) = tau_fit(&sol, 1e-3, 1e-2);
-            println!("| {alpha} | {b} | {} | {tau:.4} | {n} |", sol.system.grid().spec().exact_below);
+            println!(
+                "| {alpha} | {b} | {} | {tau:.4} | {n} |",
+                sol.system.grid().spec().exact_below
+            );
         }
     }
 }
