@@ -119,3 +119,52 @@ fn hybrid_grid_meets_accuracy_targets() {
         }
     }
 }
+
+/// diffsed has no exact solution: at early times the hybrid default grid
+/// must agree with the fully discrete system (every integer its own bin, up
+/// to a mass that holds all but a negligible tail).
+#[test]
+fn diffsed_hybrid_grid_matches_the_discrete_system_early() {
+    let kernel = smolsed_kernel::BuiltinKernel::diffsed(0.55, None).unwrap();
+    let times = vec![1.0, 2.0, 3.0];
+    let discrete_run = run(
+        kernel,
+        discrete(500),
+        Init::Rods,
+        1.0,
+        Outputs::Times(times.clone()),
+        Method::Dopri54,
+        1e-9,
+        1e-18,
+    );
+    let hybrid_run = run(
+        kernel,
+        hybrid(20),
+        Init::Rods,
+        1.0,
+        Outputs::Times(times),
+        Method::Dopri54,
+        1e-9,
+        1e-18,
+    );
+    for (d, h) in discrete_run.snapshots.iter().zip(&hybrid_run.snapshots) {
+        let md = discrete_run.system.moments012(&d.state);
+        let mh = hybrid_run
+            .system
+            .moments012(&hybrid_run.state_on_final_grid(h));
+        let (lost_n, _) = discrete_run.system.lost(&d.state);
+        assert!(lost_n < 1e-12, "discrete grid too small: {lost_n:e} lost");
+        let e0 = mh[0] / md[0] - 1.0;
+        let e2 = mh[2] / md[2] - 1.0;
+        eprintln!(
+            "t = {}: s = {:.3}, M0 {e0:+.2e}, M2 {e2:+.2e}",
+            d.t,
+            md[2] / md[1]
+        );
+        assert!(
+            e0.abs() < 1e-5 && e2.abs() < 2e-4,
+            "t = {}: M0 {e0:e}, M2 {e2:e}",
+            d.t
+        );
+    }
+}
