@@ -5,8 +5,8 @@ use crate::output::{prepare_run_dir, write_atomic};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
-use smolsed_kernel::{Kernel, MassGrid};
-use smolsed_ode::{Sectional, Solution, initial_state, solve};
+use smolsed_kernel::Kernel;
+use smolsed_ode::{Solution, solve_from_init};
 use std::io::Write;
 use std::sync::Arc;
 
@@ -28,20 +28,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let dir = prepare_run_dir(cfg.out.as_deref(), cfg.force)?;
 
     let kernel: Arc<dyn Kernel> = Arc::new(cfg.kernel);
-    let top = 10.0 * (cfg.grid.exact_below as f64 + 0.5).max(10.0 * cfg.init.max_mass());
-    let grid = MassGrid::new(cfg.grid, top).map_err(|e| crate::usage(e.to_string()))?;
-    let sys0 = Sectional::new(grid.clone(), kernel.clone(), cfg.scheme);
-    let u0 = initial_state(&sys0, cfg.init, cfg.n0);
-    drop(sys0);
-
     let bar = ProgressBar::new_spinner();
     bar.set_style(ProgressStyle::with_template("{spinner} {elapsed} {msg}").unwrap());
     let mut last_tick = std::time::Instant::now();
-    let solution = solve(
-        grid,
+    let solution = solve_from_init(
+        cfg.grid,
         kernel,
         cfg.scheme,
-        u0,
+        cfg.init,
+        cfg.n0,
         &cfg.outputs,
         &cfg.solver,
         |t, s| {

@@ -3,7 +3,7 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
-use smolsed_ode::{Init, Method, Outputs, Scheme, Sectional, SolverOptions, initial_state, solve};
+use smolsed_ode::{Init, Method, Outputs, Scheme, Sectional, SolverOptions, solve_from_init};
 use std::hint::black_box;
 use std::sync::Arc;
 
@@ -59,13 +59,20 @@ fn run_case(kernel: BuiltinKernel, init: Init, outputs: &Outputs, method: Method
         bins_per_decade: 20,
         max_mass: None,
     };
-    let grid = MassGrid::new(spec, 165.0).unwrap();
     let kern: Arc<dyn Kernel> = Arc::new(kernel);
-    let sys = Sectional::new(grid.clone(), kern.clone(), Scheme::Galerkin);
-    let u0 = initial_state(&sys, init, 1.0);
     let mut opt = SolverOptions::defaults(1.0);
     opt.method = method;
-    let sol = solve(grid, kern, Scheme::Galerkin, u0, outputs, &opt, |_, _| {}).unwrap();
+    let sol = solve_from_init(
+        spec,
+        kern,
+        Scheme::Galerkin,
+        init,
+        1.0,
+        outputs,
+        &opt,
+        |_, _| {},
+    )
+    .unwrap();
     sol.snapshots.last().unwrap().t
 }
 

@@ -6,10 +6,8 @@
 //! cargo run --release -p smolsed-ode --example convergence -- tolerance
 //! ```
 
-use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
-use smolsed_ode::{
-    Init, Method, Outputs, Scheme, Sectional, Solution, SolverOptions, initial_state, solve,
-};
+use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel};
+use smolsed_ode::{Init, Method, Outputs, Scheme, Solution, SolverOptions, solve_from_init};
 use std::sync::Arc;
 
 fn run(
@@ -25,15 +23,12 @@ fn run(
         bins_per_decade: b,
         max_mass: None,
     };
-    let grid = MassGrid::new(spec, 10.0 * (spec.exact_below as f64 + 0.5)).unwrap();
     let kern: Arc<dyn Kernel> = Arc::new(kernel);
-    let sys = Sectional::new(grid.clone(), kern.clone(), scheme);
-    let u0 = initial_state(&sys, init, 1.0);
     let mut opt = SolverOptions::defaults(1.0);
     opt.method = Method::Dopri54;
     opt.rtol = rtol;
     opt.atol = 1e-15;
-    solve(grid, kern, scheme, u0, &outputs, &opt, |_, _| {}).unwrap()
+    solve_from_init(spec, kern, scheme, init, 1.0, &outputs, &opt, |_, _| {}).unwrap()
 }
 
 fn ln_fact(k: usize, cache: &mut Vec<f64>) -> f64 {

@@ -6,8 +6,9 @@ use crate::explicit::ExplicitRk;
 use crate::rosenbrock::Rosenbrock;
 use crate::system::Stats;
 use crate::tableau::{DORMAND_PRINCE_54, RODAS4};
+use crate::{Init, initial_state};
 use crate::{OdeError, Scheme, Sectional};
-use smolsed_kernel::{Kernel, MassGrid};
+use smolsed_kernel::{GridSpec, Kernel, MassGrid};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -227,6 +228,31 @@ fn hermite(y0: &[f64], f0: &[f64], y1: &[f64], f1: &[f64], h: f64, theta: f64, o
     for i in 0..out.len() {
         out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
     }
+}
+
+/// Builds the grid for `spec` (up to its cap, or a decade above K and the
+/// initial masses), projects `init` with total number `n0` on it and calls
+/// [`solve`]. The one entry point the CLI, tests and benchmarks share.
+pub fn solve_from_init(
+    spec: GridSpec,
+    kernel: Arc<dyn Kernel>,
+    scheme: Scheme,
+    init: Init,
+    n0: f64,
+    outputs: &Outputs,
+    options: &SolverOptions,
+    progress: impl FnMut(f64, f64),
+) -> Result<Solution, OdeError> {
+    let top = spec
+        .max_mass
+        .unwrap_or_else(|| 10.0 * (spec.exact_below as f64 + 0.5).max(init.max_mass()));
+    let grid = MassGrid::new(spec, top).map_err(|e| OdeError::InvalidOption(e.to_string()))?;
+    let u0 = initial_state(
+        &Sectional::new(grid.clone(), kernel.clone(), scheme),
+        init,
+        n0,
+    );
+    solve(grid, kernel, scheme, u0, outputs, options, progress)
 }
 
 /// Integrates the rate equations from `u0` on `grid` and records the state

@@ -30,7 +30,8 @@ pub mod tableau;
 
 pub use controller::{PiController, error_norm};
 pub use driver::{
-    Method, Outputs, Snapshot, Solution, SolverOptions, StopReason, solve, weight_average,
+    Method, Outputs, Snapshot, Solution, SolverOptions, StopReason, solve, solve_from_init,
+    weight_average,
 };
 pub use error::OdeError;
 pub use explicit::ExplicitRk;

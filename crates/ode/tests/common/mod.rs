@@ -3,10 +3,8 @@
 //! evaluated in log space (DESIGN.md, "Validation that must hold").
 #![allow(dead_code)]
 
-use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
-use smolsed_ode::{
-    Init, Method, Outputs, Scheme, Sectional, Solution, SolverOptions, initial_state, solve,
-};
+use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel};
+use smolsed_ode::{Init, Method, Outputs, Scheme, Solution, SolverOptions, solve_from_init};
 use std::sync::Arc;
 
 /// ln k! for k = 0..=n.
@@ -75,18 +73,22 @@ pub fn run(
     rtol: f64,
     atol: f64,
 ) -> Solution {
-    let top = spec
-        .max_mass
-        .unwrap_or(10.0 * (spec.exact_below as f64 + 0.5));
-    let grid = MassGrid::new(spec, top).unwrap();
     let kern: Arc<dyn Kernel> = Arc::new(kernel);
-    let sys = Sectional::new(grid.clone(), kern.clone(), Scheme::Galerkin);
-    let u0 = initial_state(&sys, init, n0);
     let mut opt = SolverOptions::defaults(n0);
     opt.method = method;
     opt.rtol = rtol;
     opt.atol = atol;
-    solve(grid, kern, Scheme::Galerkin, u0, &outputs, &opt, |_, _| {}).unwrap()
+    solve_from_init(
+        spec,
+        kern,
+        Scheme::Galerkin,
+        init,
+        n0,
+        &outputs,
+        &opt,
+        |_, _| {},
+    )
+    .unwrap()
 }
 
 /// Relative error of the moments (M0, M2) of every snapshot against `exact`.
