@@ -294,6 +294,8 @@ pub fn solve(
     let mut h = initial_step(&y, &f0, options);
     let mut snapshots = Vec::with_capacity(targets.len());
     let mut max_drift = 0.0f64;
+    // mass past the top when the grid last grew: growth answers new losses only
+    let mut lost_at_growth = sys.lost(&y).1;
 
     // initial s-values already reached (s0 itself) are recorded at t = 0
     while !by_time && next < targets.len() && weight_average(&sys, &y) >= targets[next] {
@@ -380,7 +382,7 @@ pub fn solve(
         }
         let h_next = h * controller.accept(en);
 
-        if needs_growth(&sys, &y, options.grow_threshold) {
+        if needs_growth(&sys, &y, options.grow_threshold, lost_at_growth) {
             if sys.grid().top() > MAX_GRID_TOP {
                 return Err(OdeError::GridTooLarge {
                     top: sys.grid().top(),
@@ -396,6 +398,7 @@ pub fn solve(
                 stats.table_seconds += table_start.elapsed().as_secs_f64();
                 stats.grid_growths += 1;
                 y = extend_state(&y, old_n, sys.n_bins());
+                lost_at_growth = sys.lost(&y).1;
                 dim = sys.dim();
                 f0 = vec![0.0; dim];
                 sys.rhs(&y, &mut f0);
@@ -526,8 +529,9 @@ fn check_state(
 }
 
 /// True if the mass in the top half-decade of an uncapped grid exceeds
-/// `threshold` of the total, or any mass has left its top.
-fn needs_growth(sys: &Sectional, y: &[f64], threshold: f64) -> bool {
+/// `threshold` of the total, or mass has left its top since it last grew
+/// (`lost_before`).
+fn needs_growth(sys: &Sectional, y: &[f64], threshold: f64, lost_before: f64) -> bool {
     let grid = sys.grid();
     if grid.is_capped() {
         return false;
@@ -542,5 +546,5 @@ fn needs_growth(sys: &Sectional, y: &[f64], threshold: f64) -> bool {
             top += m.abs();
         }
     }
-    top > threshold * total || sys.lost(y).1 > 1e-3 * threshold * total
+    top > threshold * total || sys.lost(y).1 - lost_before > 1e-3 * threshold * total
 }
