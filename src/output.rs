@@ -5,32 +5,41 @@ use anyhow::Context;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Creates the output directory: `out` if given (refusing a non-empty one
-/// unless `force`), else a new `runs/run-NNNN` that no earlier run used.
+/// Checks that `out` can take a run: absent, an empty directory, or any
+/// directory with `force`. Creates nothing, so a run can refuse bad input
+/// before it writes anything.
+pub fn check_out_dir(out: Option<&Path>, force: bool) -> anyhow::Result<()> {
+    let Some(dir) = out else { return Ok(()) };
+    if !dir.exists() {
+        return Ok(());
+    }
+    if !dir.is_dir() {
+        return Err(usage(format!(
+            "output path {} exists and is not a directory",
+            dir.display()
+        )));
+    }
+    let non_empty = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read {}", dir.display()))?
+        .next()
+        .is_some();
+    if non_empty && !force {
+        return Err(usage(format!(
+            "output directory {} is not empty (use --force to overwrite)",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Creates the output directory: `out` if given (checked again by
+/// [`check_out_dir`]), else a new `runs/run-NNNN` that no earlier run used.
 pub fn prepare_run_dir(out: Option<&Path>, force: bool) -> anyhow::Result<PathBuf> {
+    check_out_dir(out, force)?;
     match out {
         Some(dir) => {
-            if dir.exists() {
-                if !dir.is_dir() {
-                    return Err(usage(format!(
-                        "output path {} exists and is not a directory",
-                        dir.display()
-                    )));
-                }
-                let non_empty = std::fs::read_dir(dir)
-                    .with_context(|| format!("cannot read {}", dir.display()))?
-                    .next()
-                    .is_some();
-                if non_empty && !force {
-                    return Err(usage(format!(
-                        "output directory {} is not empty (use --force to overwrite)",
-                        dir.display()
-                    )));
-                }
-            } else {
-                std::fs::create_dir_all(dir)
-                    .with_context(|| format!("cannot create {}", dir.display()))?;
-            }
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
             Ok(dir.to_path_buf())
         }
         None => {

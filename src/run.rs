@@ -1,8 +1,7 @@
 //! `smolsed run`: the mean-field engine end to end.
 
 use crate::config::{RunArgs, RunConfig};
-use crate::output::{prepare_run_dir, write_atomic};
-use anyhow::Context;
+use crate::output::{check_out_dir, prepare_run_dir, write_atomic};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use smolsed_kernel::Kernel;
@@ -25,7 +24,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     for w in &warnings {
         eprintln!("warning: {w}");
     }
-    let dir = prepare_run_dir(cfg.out.as_deref(), cfg.force)?;
+    check_out_dir(cfg.out.as_deref(), cfg.force)?;
 
     let kernel: Arc<dyn Kernel> = Arc::new(cfg.kernel);
     let bar = ProgressBar::new_spinner();
@@ -48,8 +47,16 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         },
     );
     bar.finish_and_clear();
-    let solution = solution.context("the solver failed")?;
+    let solution = match solution {
+        Ok(s) => s,
+        Err(e @ smolsed_ode::OdeError::InvalidOption(_)) => {
+            return Err(crate::usage(e.to_string()));
+        }
+        Err(e) => return Err(anyhow::Error::new(e).context("the solver failed")),
+    };
 
+    // the directory is made only now, so a failed run leaves nothing behind
+    let dir = prepare_run_dir(cfg.out.as_deref(), cfg.force)?;
     let rows = moment_rows(&solution);
     write_atomic(&dir, "moments.csv", |w| write_moments(w, &rows))?;
     write_atomic(&dir, "distribution.csv", |w| {

@@ -12,11 +12,11 @@ pub enum KernelError {
     /// An unknown kernel name.
     #[error("unknown kernel '{0}' (expected one of: diffsed, constant, sum, product)")]
     UnknownKernel(String),
-    /// The number of exactly resolved integer masses must be at least 1.
-    #[error("exact-below must be at least 1 (got {0})")]
+    /// The number of exactly resolved integer masses must be in 1..=MAX_BINS.
+    #[error("exact-below must be between 1 and {max} (got {0})", max = crate::MAX_BINS)]
     InvalidExactBelow(u64),
-    /// Geometric bins per decade must be between 1 and 10000.
-    #[error("bins-per-decade must be between 1 and 10000 (got {0})")]
+    /// Geometric bins per decade must be between 1 and 1000.
+    #[error("bins-per-decade must be between 1 and 1000 (got {0})")]
     InvalidBinsPerDecade(u64),
     /// The largest mass must be finite and at least 2 (the rods start has mass 2).
     #[error("max-mass must be a finite number >= 2, got {0}")]

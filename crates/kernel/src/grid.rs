@@ -17,12 +17,13 @@ pub struct GridSpec {
 }
 
 impl GridSpec {
-    /// Checks the parameters: K ≥ 1, 1 ≤ B ≤ 10⁴, max mass finite and ≥ 2.
+    /// Checks the parameters: 1 ≤ K ≤ [`MAX_BINS`](crate::MAX_BINS),
+    /// 1 ≤ B ≤ 1000, max mass finite and ≥ 2.
     pub fn validate(&self) -> Result<(), KernelError> {
-        if self.exact_below < 1 {
+        if !(1..=crate::MAX_BINS as u64).contains(&self.exact_below) {
             return Err(KernelError::InvalidExactBelow(self.exact_below));
         }
-        if !(1..=10_000).contains(&self.bins_per_decade) {
+        if !(1..=1000).contains(&self.bins_per_decade) {
             return Err(KernelError::InvalidBinsPerDecade(self.bins_per_decade));
         }
         if let Some(m) = self.max_mass

@@ -22,5 +22,9 @@ mod grid;
 mod kernel;
 
 pub use error::KernelError;
+
+/// The largest number of bins a grid may have: the pair tables grow as the
+/// square of it (about 300 bytes per pair, 2.4 GB at this size).
+pub const MAX_BINS: usize = 4000;
 pub use grid::{Bin, BinKind, GridSpec, MassGrid};
 pub use kernel::{BuiltinKernel, Kernel, KernelMatrix, self_consistent_df};

@@ -247,6 +247,13 @@ pub fn solve_from_init(
         .max_mass
         .unwrap_or_else(|| 10.0 * (spec.exact_below as f64 + 0.5).max(init.max_mass()));
     let grid = MassGrid::new(spec, top).map_err(|e| OdeError::InvalidOption(e.to_string()))?;
+    if grid.len() > smolsed_kernel::MAX_BINS {
+        return Err(OdeError::InvalidOption(format!(
+            "the grid would start with {} bins, more than the limit of {} (lower --max-mass, --exact-below or --bins-per-decade)",
+            grid.len(),
+            smolsed_kernel::MAX_BINS
+        )));
+    }
     let u0 = initial_state(
         &Sectional::new(grid.clone(), kernel.clone(), scheme),
         init,
@@ -383,16 +390,18 @@ pub fn solve(
         let h_next = h * controller.accept(en);
 
         if needs_growth(&sys, &y, options.grow_threshold, lost_at_growth) {
-            if sys.grid().top() > MAX_GRID_TOP {
+            let mut grid = sys.grid().clone();
+            let added = grid.grow_to(grid.top() * 10.0);
+            if grid.top() > MAX_GRID_TOP || grid.len() > smolsed_kernel::MAX_BINS {
                 return Err(OdeError::GridTooLarge {
-                    top: sys.grid().top(),
+                    bins: grid.len(),
+                    top: grid.top(),
                     t,
                     s: s_now,
                 });
             }
             let old_n = sys.n_bins();
-            let mut grid = sys.grid().clone();
-            if grid.grow_to(grid.top() * 10.0) > 0 {
+            if added > 0 {
                 let table_start = Instant::now();
                 sys = Sectional::new(grid, kernel.clone(), scheme);
                 stats.table_seconds += table_start.elapsed().as_secs_f64();

@@ -31,9 +31,14 @@ pub enum OdeError {
     /// The grid kept growing without the run reaching its stop condition
     /// (a numerically diffusive tail, or an instantly gelling kernel).
     #[error(
-        "grid top reached {top:.3e} at t = {t:.6e} (s = {s:.4e}) without reaching the stop condition; cap it with --max-mass"
+        "grid reached {bins} bins (top {top:.3e}) at t = {t:.6e} (s = {s:.4e}) without reaching the stop condition; cap it with --max-mass or use fewer bins per decade"
     )]
-    GridTooLarge { top: f64, t: f64, s: f64 },
+    GridTooLarge {
+        bins: usize,
+        top: f64,
+        t: f64,
+        s: f64,
+    },
     /// Invalid solver options.
     #[error("{0}")]
     InvalidOption(String),
