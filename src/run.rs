@@ -9,7 +9,7 @@ use smolsed_ode::{Solution, solve_from_init};
 use std::io::Write;
 use std::sync::Arc;
 
-/// Moments of one snapshot: `(t, M0, M1, M2, M3, s, sink mass)`.
+/// Moments of one snapshot: time, `[M0, M1, M2, M3]` and the mass formed past the top.
 pub struct MomentRow {
     pub t: f64,
     pub m: [f64; 4],

@@ -254,11 +254,7 @@ pub fn solve_from_init(
             smolsed_kernel::MAX_BINS
         )));
     }
-    let u0 = initial_state(
-        &Sectional::new(grid.clone(), kernel.clone(), scheme),
-        init,
-        n0,
-    );
+    let u0 = initial_state(&grid, scheme, init, n0);
     solve(grid, kernel, scheme, u0, outputs, options, progress)
 }
 
@@ -343,17 +339,19 @@ pub fn solve(
         }
 
         // accepted: locate an s-value crossing inside the step
-        if !by_time && weight_average(&sys, &y1) >= targets[next] {
+        let mut s1 = weight_average(&sys, &y1);
+        if !by_time && s1 >= targets[next] {
             let target = targets[next];
             let theta = locate_crossing(&sys, &y, &f0, &y1, &f1, h, target);
             let mut h_star = theta * h;
             // refine with real steps (secant on s(step(h')) − target)
-            let (mut ha, mut ga) = (h, weight_average(&sys, &y1) - target);
+            let (mut ha, mut ga) = (h, s1 - target);
             for _ in 0..6 {
                 stepper.step(
                     &sys, &y, &f0, h_star, &mut y1, &mut err, &mut f1, &mut stats,
                 );
-                let g = weight_average(&sys, &y1) - target;
+                s1 = weight_average(&sys, &y1);
+                let g = s1 - target;
                 if g.abs() <= 1e-12 * target || ga == g {
                     break;
                 }
@@ -371,7 +369,7 @@ pub fn solve(
         stepper.new_point();
 
         check_state(&sys, &y, t, mass0, options, &mut max_drift)?;
-        let s_now = weight_average(&sys, &y);
+        let s_now = s1;
         progress(t, s_now);
         if by_time {
             if hit_time {

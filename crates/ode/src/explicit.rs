@@ -1,6 +1,6 @@
 //! Adaptive explicit embedded Runge–Kutta steps.
 
-use crate::system::{OdeSystem, Stats};
+use crate::system::{OdeSystem, Stats, accumulate};
 use crate::tableau::ExplicitTableau;
 
 /// Workspace for one explicit Runge–Kutta method.
@@ -43,14 +43,8 @@ impl ExplicitRk {
         self.k[0].copy_from_slice(f0);
         for s in 1..tab.stages {
             self.tmp.copy_from_slice(y);
-            for (j, &a) in tab.a[s].iter().enumerate() {
-                if a != 0.0 {
-                    let kj = &self.k[j];
-                    for (t, kv) in self.tmp.iter_mut().zip(kj) {
-                        *t += h * a * kv;
-                    }
-                }
-            }
+            let stage_terms = tab.a[s].iter().zip(&self.k).map(|(&a, k)| (h * a, &k[..]));
+            accumulate(&mut self.tmp, stage_terms);
             let (_, rest) = self.k.split_at_mut(s);
             sys.rhs(&self.tmp, &mut rest[0]);
             stats.rhs_evals += 1;
@@ -59,20 +53,16 @@ impl ExplicitRk {
             y_new.copy_from_slice(&self.tmp);
         } else {
             y_new.copy_from_slice(y);
-            for (j, &b) in tab.b.iter().enumerate() {
-                for (t, kv) in y_new.iter_mut().zip(&self.k[j]) {
-                    *t += h * b * kv;
-                }
-            }
+            accumulate(
+                y_new,
+                tab.b.iter().zip(&self.k).map(|(&b, k)| (h * b, &k[..])),
+            );
         }
         err.fill(0.0);
-        for (j, &e) in tab.e.iter().enumerate() {
-            if e != 0.0 {
-                for (t, kv) in err.iter_mut().zip(&self.k[j]) {
-                    *t += h * e * kv;
-                }
-            }
-        }
+        accumulate(
+            err,
+            tab.e.iter().zip(&self.k).map(|(&e, k)| (h * e, &k[..])),
+        );
         if tab.fsal {
             f_new.copy_from_slice(&self.k[tab.stages - 1]);
         } else {

@@ -1,6 +1,7 @@
 //! Initial conditions projected on the grid.
 
-use crate::Sectional;
+use crate::sectional::{DOF, Scheme, holds_a_point_mass};
+use smolsed_kernel::MassGrid;
 
 /// Initial cluster populations, as number per unit volume.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -36,27 +37,27 @@ impl Init {
     }
 }
 
-/// The state on `sys`'s grid for `init` with total number `n0`: every point
-/// mass is projected on its bin's number and first moment, which keeps
-/// number and mass exact.
-pub fn initial_state(sys: &Sectional, init: Init, n0: f64) -> Vec<f64> {
-    let mut u = vec![0.0; sys.dim()];
+/// The state on `grid` for `init` with total number `n0`, laid out as
+/// [`Sectional`](crate::Sectional) expects for `scheme`: every point mass is
+/// projected on its bin's number and first moment, which keeps number and
+/// mass exact.
+pub fn initial_state(grid: &MassGrid, scheme: Scheme, init: Init, n0: f64) -> Vec<f64> {
+    let mut u = vec![0.0; DOF * (grid.len() + 1)];
     for &(m, frac) in init.components() {
-        add_point(sys, &mut u, m, frac * n0);
+        add_point(grid, scheme, &mut u, m, frac * n0);
     }
     u
 }
 
-/// Adds `number` clusters of exact mass `m` to state `u`.
-pub fn add_point(sys: &Sectional, u: &mut [f64], m: f64, number: f64) {
-    let grid = sys.grid();
+/// Adds `number` clusters of exact mass `m` to state `u` on `grid`.
+pub fn add_point(grid: &MassGrid, scheme: Scheme, u: &mut [f64], m: f64, number: f64) {
     let b = grid
         .locate(m)
         .expect("initial masses lie on the grid (its top is above them)");
     let bin = grid.bins()[b];
-    u[2 * b] += number;
-    if !sys.is_point(b) {
+    u[DOF * b] += number;
+    if !holds_a_point_mass(&bin, scheme) {
         let xi = (m - bin.pivot) / (0.5 * bin.width());
-        u[2 * b + 1] += number * xi;
+        u[DOF * b + 1] += number * xi;
     }
 }

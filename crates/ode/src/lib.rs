@@ -38,5 +38,5 @@ pub use explicit::ExplicitRk;
 pub use init::{Init, add_point, initial_state};
 pub use lu::DenseLu;
 pub use rosenbrock::Rosenbrock;
-pub use sectional::{DOF, Scheme, Sectional};
+pub use sectional::{DOF, Scheme, Sectional, holds_a_point_mass};
 pub use system::{OdeSystem, Stats};

@@ -2,7 +2,7 @@
 //! factorised by faer.
 
 use crate::lu::DenseLu;
-use crate::system::{OdeSystem, Stats};
+use crate::system::{OdeSystem, Stats, accumulate};
 use crate::tableau::RosenbrockTableau;
 
 /// Workspace for one Rosenbrock method: stage vectors, the Jacobian at the
@@ -84,33 +84,23 @@ impl Rosenbrock {
                 self.rhs.copy_from_slice(f0);
             } else {
                 self.tmp.copy_from_slice(y);
-                for (j, &a) in tab.a[s].iter().enumerate() {
-                    if a != 0.0 {
-                        for (t, kv) in self.tmp.iter_mut().zip(&self.k[j]) {
-                            *t += a * kv;
-                        }
-                    }
-                }
+                accumulate(
+                    &mut self.tmp,
+                    tab.a[s].iter().zip(&self.k).map(|(&a, k)| (a, &k[..])),
+                );
                 sys.rhs(&self.tmp, &mut self.rhs);
                 stats.rhs_evals += 1;
-                for (j, &c) in tab.c[s].iter().enumerate() {
-                    let ch = c / h;
-                    for (r, kv) in self.rhs.iter_mut().zip(&self.k[j]) {
-                        *r += ch * kv;
-                    }
-                }
+                accumulate(
+                    &mut self.rhs,
+                    tab.c[s].iter().zip(&self.k).map(|(&c, k)| (c / h, &k[..])),
+                );
             }
             self.lu.solve(&mut self.rhs);
             self.k[s].copy_from_slice(&self.rhs);
         }
         y_new.copy_from_slice(y);
+        accumulate(y_new, tab.m.iter().zip(&self.k).map(|(&m, k)| (m, &k[..])));
         err.fill(0.0);
-        for s in 0..tab.stages {
-            let (m, e) = (tab.m[s], tab.e[s]);
-            for ((yv, ev), kv) in y_new.iter_mut().zip(err.iter_mut()).zip(&self.k[s]) {
-                *yv += m * kv;
-                *ev += e * kv;
-            }
-        }
+        accumulate(err, tab.e.iter().zip(&self.k).map(|(&e, k)| (e, &k[..])));
     }
 }

@@ -60,6 +60,13 @@ pub enum Scheme {
     FixedPivot,
 }
 
+/// Whether a bin's clusters sit at one mass (its pivot), so that its first
+/// moment `S` is identically zero: integer bins always, every bin under
+/// fixed pivot.
+pub fn holds_a_point_mass(bin: &smolsed_kernel::Bin, scheme: Scheme) -> bool {
+    bin.kind == BinKind::Exact || scheme == Scheme::FixedPivot
+}
+
 /// Number of unknowns per bin (`N`, `S`).
 pub const DOF: usize = 2;
 
@@ -120,10 +127,7 @@ impl Sectional {
         let n = bins.len();
         let centre: Vec<f64> = bins.iter().map(|b| b.pivot).collect();
         let half: Vec<f64> = bins.iter().map(|b| 0.5 * b.width()).collect();
-        let exact: Vec<bool> = bins
-            .iter()
-            .map(|b| b.kind == BinKind::Exact || scheme == Scheme::FixedPivot)
-            .collect();
+        let exact: Vec<bool> = bins.iter().map(|b| holds_a_point_mass(b, scheme)).collect();
         let edges: Vec<f64> = bins
             .iter()
             .map(|b| b.lo)

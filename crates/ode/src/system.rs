@@ -22,6 +22,19 @@ impl OdeSystem for crate::Sectional {
     }
 }
 
+/// `out += Σ c_j v_j` over the terms with a non-zero coefficient: the one
+/// vector update both Runge–Kutta engines are built from.
+#[inline]
+pub(crate) fn accumulate<'a>(out: &mut [f64], terms: impl IntoIterator<Item = (f64, &'a [f64])>) {
+    for (c, v) in terms {
+        if c != 0.0 {
+            for (o, x) in out.iter_mut().zip(v) {
+                *o += c * x;
+            }
+        }
+    }
+}
+
 /// Work counters of an integration, returned with every solution.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stats {
