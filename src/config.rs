@@ -49,7 +49,7 @@ pub struct RunArgs {
     /// Output when s = M2/M1 reaches s1,s2,...; the run ends at the last [default: 20,50,150,400,1000].
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub s_values: Option<Vec<f64>>,
-    /// Time integrator: dopri54 (explicit) or rodas4 (implicit) [default: dopri54, the faster one measured].
+    /// Time integrator: dopri54 (explicit) or rodas4 (implicit) [default: the faster one measured: dopri54, rodas4 with --scheme fixed-pivot].
     #[arg(long)]
     pub method: Option<String>,
     /// Birth-term scheme: galerkin or fixed-pivot [default: galerkin].
@@ -203,9 +203,14 @@ impl RunConfig {
             }
         };
         let mut solver = SolverOptions::defaults(n0);
-        if let Some(m) = &args.method {
-            solver.method = Method::from_name(m).map_err(|e| usage(e.to_string()))?;
-        }
+        solver.method = match &args.method {
+            Some(m) => Method::from_name(m).map_err(|e| usage(e.to_string()))?,
+            // measured (validation/README.md): the explicit method is fastest
+            // with the Galerkin scheme; fixed pivot's heavy tail pushes the
+            // grid far out, where the top bins make the system stiff
+            None if scheme == Scheme::FixedPivot => Method::Rodas4,
+            None => Method::Dopri54,
+        };
         if let Some(r) = args.rtol {
             solver.rtol = r;
         }

@@ -25,7 +25,11 @@ fn run(
     };
     let kern: Arc<dyn Kernel> = Arc::new(kernel);
     let mut opt = SolverOptions::defaults(1.0);
-    opt.method = Method::Dopri54;
+    // the faster method for each scheme (validation/README.md)
+    opt.method = match scheme {
+        Scheme::Galerkin => Method::Dopri54,
+        Scheme::FixedPivot => Method::Rodas4,
+    };
     opt.rtol = rtol;
     opt.atol = 1e-15;
     solve_from_init(spec, kern, scheme, init, 1.0, &outputs, &opt, |_, _| {}).unwrap()
@@ -170,9 +174,9 @@ fn diffsed_study() {
         );
         let resolutions = [10u64, 20, 40, 80, 160];
         let mut table: Vec<(String, u64, Vec<(f64, f64)>)> = Vec::new();
-        for scheme in [Scheme::Galerkin] {
+        for scheme in [Scheme::FixedPivot, Scheme::Galerkin] {
             for &b in &resolutions {
-                if scheme == Scheme::FixedPivot && b > 40 {
+                if scheme == Scheme::FixedPivot && b > 80 {
                     continue;
                 }
                 let sol = run(

@@ -401,7 +401,7 @@ pub fn solve(
             let old_n = sys.n_bins();
             if added > 0 {
                 let table_start = Instant::now();
-                sys = Sectional::new(grid, kernel.clone(), scheme);
+                sys = sys.grown(grid);
                 stats.table_seconds += table_start.elapsed().as_secs_f64();
                 stats.grid_growths += 1;
                 y = extend_state(&y, old_n, sys.n_bins());

@@ -80,6 +80,7 @@ pub const DOF: usize = 2;
 #[derive(Debug, Clone)]
 pub struct Sectional {
     grid: MassGrid,
+    kernel: Arc<dyn Kernel>,
     scheme: Scheme,
     centre: Vec<f64>,
     half: Vec<f64>,
@@ -87,7 +88,19 @@ pub struct Sectional {
     pairs: Vec<Pair>,
     births: Vec<Birth>,
     /// Scratch for the limited state (no allocation per call).
-    limited_state: std::cell::RefCell<Vec<f64>>,
+    limited_state: Scratch,
+}
+
+/// A reusable buffer behind a lock, so that `rhs(&self)` needs no
+/// allocation and the tables stay shareable between threads. A clone
+/// starts with an empty buffer.
+#[derive(Debug, Default)]
+struct Scratch(std::sync::Mutex<Vec<f64>>);
+
+impl Clone for Scratch {
+    fn clone(&self) -> Self {
+        Scratch::default()
+    }
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -123,6 +136,28 @@ fn dot4(a: &[f64; 4], q: &[f64; 4]) -> f64 {
 impl Sectional {
     /// Builds the tables for `grid` and `kernel` (cell pairs in parallel).
     pub fn new(grid: MassGrid, kernel: Arc<dyn Kernel>, scheme: Scheme) -> Self {
+        Self::build(grid, kernel, scheme, None)
+    }
+
+    /// The same equations on `grid`, a grown copy of this one's grid (its
+    /// bins are a prefix). Only the pairs that involve new bins, or that
+    /// formed clusters past the old top, are recomputed; the result is
+    /// identical to [`Sectional::new`] on `grid`.
+    pub fn grown(&self, grid: MassGrid) -> Self {
+        let n_old = self.n_bins();
+        assert!(
+            grid.len() >= n_old && grid.bins()[..n_old] == self.grid.bins()[..],
+            "the new grid must extend the old one"
+        );
+        Self::build(grid, self.kernel.clone(), self.scheme, Some(self))
+    }
+
+    fn build(
+        grid: MassGrid,
+        kernel: Arc<dyn Kernel>,
+        scheme: Scheme,
+        previous: Option<&Sectional>,
+    ) -> Self {
         let bins = grid.bins();
         let n = bins.len();
         let centre: Vec<f64> = bins.iter().map(|b| b.pivot).collect();
@@ -142,8 +177,25 @@ impl Sectional {
             exact: &exact,
             edges: &edges,
         };
-        let rows: Vec<(Vec<Pair>, Vec<Birth>)> =
-            (0..n).into_par_iter().map(|j| builder.row(j)).collect();
+        // pairs are stored row by row (j, then i ≤ j): an old row is a
+        // contiguous run of the old table
+        let old_rows: Vec<std::ops::Range<usize>> = match previous {
+            Some(old) => (0..old.n_bins())
+                .map(|j| {
+                    let start = old.pairs.partition_point(|p| (p.j as usize) < j);
+                    let end = old.pairs.partition_point(|p| (p.j as usize) <= j);
+                    start..end
+                })
+                .collect(),
+            None => Vec::new(),
+        };
+        let rows: Vec<(Vec<Pair>, Vec<Birth>)> = (0..n)
+            .into_par_iter()
+            .map(|j| match (previous, old_rows.get(j)) {
+                (Some(old), Some(range)) => builder.row_from(old, range.clone()),
+                _ => builder.row(j),
+            })
+            .collect();
         let mut pairs = Vec::with_capacity(n * (n + 1) / 2);
         let mut births = Vec::new();
         for (row_pairs, row_births) in rows {
@@ -157,13 +209,14 @@ impl Sectional {
         }
         Sectional {
             grid,
+            kernel,
             scheme,
             centre,
             half,
             exact,
             pairs,
             births,
-            limited_state: std::cell::RefCell::new(Vec::new()),
+            limited_state: Scratch::default(),
         }
     }
 
@@ -224,7 +277,11 @@ impl Sectional {
         assert_eq!(du.len(), self.dim());
         // the limited state, written into the odd slots of a local copy-free
         // view: v[2b] = N_b, v[2b+1] = S̃_b
-        let mut v = self.limited_state.borrow_mut();
+        let mut v = self
+            .limited_state
+            .0
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
         v.resize(u.len(), 0.0);
         for b in 0..self.n_bins() {
             v[2 * b] = u[2 * b];
@@ -359,6 +416,30 @@ struct TableBuilder<'a> {
     edges: &'a [f64],
 }
 
+/// Appends a pair and its non-zero births to a row, unless the pair is
+/// empty (the kernel vanishes on it, as diffsed does for equal masses).
+fn push_pair(row: &mut (Vec<Pair>, Vec<Birth>), acc: PairAccumulator) {
+    let (pairs, births) = row;
+    let mut pair = acc.pair;
+    pair.birth_start = births.len() as u32;
+    births.extend(
+        acc.births
+            .into_iter()
+            .filter(|b| b.n.iter().chain(b.s.iter()).any(|&v| v != 0.0)),
+    );
+    pair.birth_end = births.len() as u32;
+    let empty = pair.coll.iter().all(|&v| v == 0.0)
+        && pair.birth_start == pair.birth_end
+        && pair
+            .loss_si
+            .iter()
+            .chain(pair.loss_sj.iter())
+            .all(|&v| v == 0.0);
+    if !empty {
+        pairs.push(pair);
+    }
+}
+
 /// Accumulates the bilinear coefficients of one cell pair.
 struct PairAccumulator {
     pair: Pair,
@@ -382,30 +463,34 @@ impl PairAccumulator {
 impl TableBuilder<'_> {
     /// All pairs `(i, j)` with `i ≤ j` for one `j`.
     fn row(&self, j: usize) -> (Vec<Pair>, Vec<Birth>) {
-        let mut pairs = Vec::with_capacity(j + 1);
-        let mut births = Vec::new();
+        let mut out = (Vec::with_capacity(j + 1), Vec::new());
         for i in 0..=j {
-            let acc = self.pair(i, j);
-            let mut pair = acc.pair;
-            pair.birth_start = births.len() as u32;
-            births.extend(
-                acc.births
-                    .into_iter()
-                    .filter(|b| b.n.iter().chain(b.s.iter()).any(|&v| v != 0.0)),
-            );
-            pair.birth_end = births.len() as u32;
-            let empty = pair.coll.iter().all(|&v| v == 0.0)
-                && pair.birth_start == pair.birth_end
-                && pair
-                    .loss_si
-                    .iter()
-                    .chain(pair.loss_sj.iter())
-                    .all(|&v| v == 0.0);
-            if !empty {
-                pairs.push(pair);
+            push_pair(&mut out, self.pair(i, j));
+        }
+        out
+    }
+
+    /// Row `range` of `old`'s table on the grown grid: a pair keeps its
+    /// coefficients unless some of its products lay past the old top (its
+    /// births into the old sink), which now land on new bins.
+    fn row_from(&self, old: &Sectional, range: std::ops::Range<usize>) -> (Vec<Pair>, Vec<Birth>) {
+        let old_sink = old.n_bins() as u32;
+        let mut out = (Vec::with_capacity(range.len()), Vec::new());
+        for p in &old.pairs[range] {
+            let old_births = &old.births[p.birth_start as usize..p.birth_end as usize];
+            if old_births.iter().any(|b| b.target == old_sink) {
+                push_pair(&mut out, self.pair(p.i as usize, p.j as usize));
+            } else {
+                push_pair(
+                    &mut out,
+                    PairAccumulator {
+                        pair: *p,
+                        births: old_births.to_vec(),
+                    },
+                );
             }
         }
-        (pairs, births)
+        out
     }
 
     /// Basis values `(φ_N, φ_S)` of bin `b` at mass `x` (for a cell; a point

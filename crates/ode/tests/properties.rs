@@ -136,3 +136,28 @@ fn constant_kernel_number_rate_is_exact() {
         -0.5 * m0 * m0
     );
 }
+
+/// Tables grown incrementally equal tables built on the large grid: the
+/// right-hand sides agree to the last bit (same pairs, same order).
+#[test]
+fn grown_tables_equal_fresh_tables() {
+    for kernel in [
+        BuiltinKernel::Sum,
+        BuiltinKernel::diffsed(0.55, None).unwrap(),
+    ] {
+        for scheme in [Scheme::Galerkin, Scheme::FixedPivot] {
+            let small = system(kernel, 16, 10, 200.0, None, scheme);
+            let mut grid = small.grid().clone();
+            grid.grow_to(1e5);
+            let grown = small.grown(grid.clone());
+            let kern: Arc<dyn Kernel> = Arc::new(kernel);
+            let fresh = Sectional::new(grid, kern, scheme);
+            assert_eq!(grown.n_pairs(), fresh.n_pairs());
+            let u = random_state(&fresh, &[0.2, 0.7, 0.4]);
+            let (mut a, mut b) = (vec![0.0; fresh.dim()], vec![0.0; fresh.dim()]);
+            grown.rhs(&u, &mut a);
+            fresh.rhs(&u, &mut b);
+            assert_eq!(a, b, "{kernel:?} {scheme:?}");
+        }
+    }
+}
