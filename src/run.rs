@@ -49,9 +49,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let solution = match solution {
         Ok(s) => s,
-        Err(e @ smolsed_ode::OdeError::InvalidOption(_)) => {
-            return Err(crate::usage(e.to_string()));
-        }
+        // what the user asked for cannot be done: a usage error
+        Err(
+            e @ (smolsed_ode::OdeError::InvalidOption(_)
+            | smolsed_ode::OdeError::NoEvolution { .. }),
+        ) => return Err(crate::usage(e.to_string())),
         Err(e) => return Err(anyhow::Error::new(e).context("the solver failed")),
     };
 

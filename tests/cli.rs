@@ -153,6 +153,7 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
             "gels",
         ),
         (&["--init", "monodisperse"], "never evolves"),
+        (&["--alpha", "0.5"], "can never be reached"),
         (&["--rtol", "0"], "rtol"),
         (&["--atol", "-1"], "atol"),
         (&["--bins-per-decade", "0"], "bins-per-decade"),

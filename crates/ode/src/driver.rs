@@ -306,6 +306,13 @@ pub fn solve(
         next += 1;
     }
 
+    if !by_time && next < targets.len() && f0.iter().all(|&v| v == 0.0) {
+        return Err(OdeError::NoEvolution {
+            s0: weight_average(&sys, &y),
+            target: targets[next],
+        });
+    }
+
     while next < targets.len() {
         if stats.steps + stats.rejected_steps >= options.max_steps {
             return Err(OdeError::TooManySteps {

@@ -39,6 +39,12 @@ pub enum OdeError {
         t: f64,
         s: f64,
     },
+    /// The right-hand side vanishes on the initial state, so s never grows
+    /// (diffsed with α = 1/d_f: every cluster falls at the same speed).
+    #[error(
+        "the collision rate is zero for the initial distribution (s = {s0:.4}): s-value {target} can never be reached"
+    )]
+    NoEvolution { s0: f64, target: f64 },
     /// Invalid solver options.
     #[error("{0}")]
     InvalidOption(String),
