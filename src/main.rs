@@ -5,9 +5,11 @@
 //! writes `run.json`, `moments.csv` and `distribution.csv` into a run
 //! directory. `smolsed` with no subcommand runs the paper's case.
 
+mod analyze;
 mod config;
 mod output;
 mod run;
+mod theory_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,6 +26,10 @@ struct Cli {
 enum Command {
     /// Integrate the mean-field rate equations (paper eq. 6) and write a run directory.
     Run(Box<config::RunArgs>),
+    /// Fit the scaling function, tau, the tail and the growth law of a run directory.
+    Analyze(analyze::AnalyzeArgs),
+    /// Print the kernel exponents mu, nu, lambda and the self-consistent d_f (paper eqs. 8-11).
+    Theory(theory_cmd::TheoryArgs),
 }
 
 /// An error in what the user asked for (exit code 2), as opposed to a
@@ -62,6 +68,8 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Some(Command::Run(args)) => run::run(*args),
+        Some(Command::Analyze(args)) => analyze::analyze(args),
+        Some(Command::Theory(args)) => theory_cmd::theory(args),
         None => run::run(config::RunArgs::default()),
     };
     match result {

@@ -613,6 +613,14 @@ impl TableBuilder<'_> {
                 }
                 let t = self.target(z);
                 let sink = t == self.centre.len();
+                if self.exact[i] && self.exact[j] && !sink && !self.exact[t] {
+                    // an integer product landing in a cell: the mass k + l
+                    // stands for the unit interval [k + l − ½, k + l + ½],
+                    // as the integer bins do, so that cells are filled
+                    // smoothly rather than as a comb of one to three masses
+                    self.deposit_unit_interval(z, q, &mut acc);
+                    return;
+                }
                 let second = if sink { z } else { self.xi(t, z) };
                 let b = acc.birth(t as u32);
                 for m in 0..4 {
@@ -622,6 +630,29 @@ impl TableBuilder<'_> {
             });
         });
         acc
+    }
+
+    /// Births `q` spread uniformly over `[z − ½, z + ½]` (split at edges);
+    /// number and mass are those of a point at `z`.
+    fn deposit_unit_interval(&self, z: f64, q: [f64; 4], acc: &mut PairAccumulator) {
+        let (a, b) = (z - 0.5, z + 0.5);
+        let mut pts: Vec<f64> = std::iter::once(a)
+            .chain(self.edges_in(a, b).iter().copied())
+            .chain(std::iter::once(b))
+            .collect();
+        pts.dedup();
+        for w in pts.windows(2) {
+            let t = self.target(0.5 * (w[0] + w[1]));
+            let sink = t == self.centre.len();
+            gauss_legendre(w[0], w[1], |zz, wz| {
+                let second = if sink { zz } else { self.xi(t, zz) };
+                let birth = acc.birth(t as u32);
+                for m in 0..4 {
+                    birth.n[m] += q[m] * wz;
+                    birth.s[m] += q[m] * wz * second;
+                }
+            });
+        }
     }
 
     /// Fixed pivot: a product `x_i + x_j` between pivots `x_t ≤ z < x_{t+1}`

@@ -1,0 +1,158 @@
+//! `smolsed analyze` on real solver output against the exact scaling
+//! functions, and `smolsed theory` against the closed forms.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn smolsed(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_smolsed"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn exponents(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("exponents.json")).unwrap()).unwrap()
+}
+
+fn run_and_analyze(tmp: &Path, name: &str, kernel: &str) -> serde_json::Value {
+    let o = smolsed(
+        tmp,
+        &[
+            "run",
+            "--kernel",
+            kernel,
+            "--init",
+            "monodisperse",
+            "--s-values",
+            "10,100,1000,10000",
+            "--out",
+            name,
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = smolsed(tmp, &["analyze", name]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(tmp.join(name).join("scaling.csv").is_file());
+    exponents(&tmp.join(name))
+}
+
+fn near(v: &serde_json::Value, key: &str, want: f64, tol: f64) {
+    let got = v[key].as_f64().unwrap_or_else(|| panic!("{key} missing"));
+    assert!(
+        (got - want).abs() <= tol,
+        "{key} = {got}, expected {want} ± {tol}"
+    );
+}
+
+/// Sum kernel at s = 10⁴: φ → x^{−3/2} e^{−x/2}/√(2π), s grows exponentially.
+#[test]
+fn sum_kernel_output_gives_its_exponents() {
+    let tmp = tempfile::tempdir().unwrap();
+    let e = run_and_analyze(tmp.path(), "sum", "sum");
+    near(&e, "tau", 1.5, 0.05);
+    near(&e, "theta", 1.5, 0.05);
+    near(&e, "delta", 0.5, 0.05);
+    near(&e, "lambda_growth", 1.0, 0.01);
+    near(&e, "w", 2.0, 0.01);
+    near(&e, "tau_predicted", 1.5, 0.05);
+    assert_eq!(e["small_x_shape"], "power-law");
+}
+
+/// Constant kernel at s = 10⁴: φ → 4 e^{−2x}, s grows linearly.
+#[test]
+fn constant_kernel_output_gives_its_exponents() {
+    let tmp = tempfile::tempdir().unwrap();
+    let e = run_and_analyze(tmp.path(), "con", "constant");
+    near(&e, "tau", 0.0, 0.05);
+    near(&e, "theta", 0.0, 0.05);
+    near(&e, "delta", 2.0, 0.05);
+    near(&e, "lambda_growth", 0.0, 0.01);
+    near(&e, "tau_predicted", 0.0, 0.05);
+}
+
+#[test]
+fn analyze_refuses_data_that_cannot_support_a_fit() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::create_dir(tmp.path().join("empty")).unwrap();
+    let o = smolsed(tmp.path(), &["analyze", "empty"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not a run directory"));
+    let o = smolsed(tmp.path(), &["run", "--s-values", "50", "--out", "one"]);
+    assert!(o.status.success());
+    let o = smolsed(tmp.path(), &["analyze", "one"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("at least 2"));
+    let o = smolsed(
+        tmp.path(),
+        &["run", "--s-values", "50,100,200", "--out", "three"],
+    );
+    assert!(o.status.success());
+    for (args, needle) in [
+        (vec!["--tau-window", "0.5:0.50001"], "usable bins"),
+        (vec!["--tail-window", "2:1"], "tail-window"),
+        (vec!["--collapse-window", "x"], "collapse-window"),
+    ] {
+        let mut full = vec!["analyze", "three"];
+        full.extend(args);
+        let o = smolsed(tmp.path(), &full);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(needle), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1);
+    }
+}
+
+/// The table for α = 0.3 … 0.7 against the closed forms of paper eqs. 9–11.
+#[test]
+fn theory_table_matches_the_closed_forms() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(tmp.path(), &["theory", "--alpha", "0.3:0.7:0.05", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(rows.len(), 9);
+    for r in rows {
+        let a = r["alpha"].as_f64().unwrap();
+        let df = if a <= 2.0 / 3.0 {
+            (1.0 / (1.0 - a)).max(2.0)
+        } else {
+            3.0
+        };
+        near(&r, "df", df, 1e-9);
+        near(&r, "df_self_consistent", df, 1e-9);
+        near(&r, "mu", (a - 1.0 / df).min(0.0), 1e-12);
+        near(&r, "nu", (a + 1.0 / df).max(2.0 / df), 1e-12);
+        near(&r, "lambda", a + 1.0 / df, 1e-12);
+        let want_regime = if a > 2.0 / 3.0 { "nu>1" } else { "nu=1" };
+        assert_eq!(r["regime"], want_regime, "alpha = {a}");
+        let want_shape = if a > 2.0 / 3.0 {
+            "instant-gelation"
+        } else if a < 0.5 - 1e-12 {
+            "bell"
+        } else {
+            "power-law"
+        };
+        assert_eq!(r["small_x_shape"], want_shape, "alpha = {a}");
+        // the kernel measured numerically agrees (μ ≈ 0⁻ near α = ½ converges slowly)
+        if (a - 0.5).abs() > 0.06 {
+            near(&r["numerical"], "mu", r["mu"].as_f64().unwrap(), 1e-6);
+            near(&r["numerical"], "nu", r["nu"].as_f64().unwrap(), 1e-6);
+        }
+    }
+    let o = smolsed(
+        tmp.path(),
+        &["theory", "--alpha", "0.55", "--df", "2.5", "--json"],
+    );
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    near(&r, "nu", 0.95, 1e-12);
+    assert_eq!(r["regime"], "nu<1");
+    for bad in [
+        ["--alpha", "nan"],
+        ["--alpha", "0.7:0.3:0.1"],
+        ["--alpha", "1.5"],
+    ] {
+        let o = smolsed(tmp.path(), &["theory", bad[0], bad[1]]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+    }
+}
