@@ -40,7 +40,7 @@ pub fn parse_range(text: &str, name: &str) -> anyhow::Result<Vec<f64>> {
         [one] => Ok(vec![num(one)?]),
         [a, b, step] => {
             let (a, b, step) = (num(a)?, num(b)?, num(step)?);
-            if !(step > 0.0) || b < a {
+            if step <= 0.0 || b < a {
                 return Err(usage(format!(
                     "{name}: range {text} needs start ≤ stop and a positive step"
                 )));
