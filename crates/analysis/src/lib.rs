@@ -19,8 +19,15 @@
 //! * kernel exponents λ, μ, ν of `K(i, j) ~ i^μ j^ν` (paper eqs. 8–10),
 //!   numerically for any kernel and in closed form for diffsed, and the
 //!   self-consistent fractal dimension that makes ν = 1 (paper eq. 11)
-//!   ([`theory`]).
+//!   ([`theory`]);
+//! * the fractal dimension from cluster records (mass, R_g): factor-2 mass
+//!   bins, local slopes and a fit with bootstrap errors over runs (paper
+//!   fig. 3) ([`fit_df`], [`local_df`]);
+//! * the collapsed linear-size distribution of the paper's appendix
+//!   ([`linear_size_collapse`]).
 
+mod appendix;
+mod clusters;
 mod distribution;
 mod error;
 mod fit;
@@ -28,6 +35,8 @@ mod growth;
 mod scaling;
 pub mod theory;
 
+pub use appendix::{LinearSizeCollapse, linear_size_collapse};
+pub use clusters::{ClusterRecord, DfFit, LocalDf, MassBin, bin_by_mass, fit_df, local_df};
 pub use distribution::{BinCount, Distribution, ScalingPoint, scaling_moment};
 pub use error::AnalysisError;
 pub use fit::{LineFit, fit_line};

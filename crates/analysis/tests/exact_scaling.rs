@@ -121,3 +121,36 @@ fn sum_kernel_scaling_function() {
     );
     check(&d, 1.5, 1.5, 0.5, Window { lo: 2.0, hi: 12.0 });
 }
+
+/// The appendix collapse: the sum kernel's exact distributions at s = 10⁴
+/// and 10⁵, converted to linear size with d_f = 2, lie on one curve (up to
+/// the finite-s correction of M(2), of relative order s^{−1/2} here).
+#[test]
+fn linear_size_distributions_collapse() {
+    let mut lnf = vec![0.0f64; 6_000_001];
+    for k in 1..lnf.len() {
+        lnf[k] = lnf[k - 1] + (k as f64).ln();
+    }
+    let curve = |s: f64| {
+        let t = s.ln() / 2.0;
+        let tt = 1.0 - (-t).exp();
+        let d = binned(
+            |k| {
+                let kf = k as f64;
+                ((1.0 - tt).ln() + (kf - 1.0) * (kf * tt).ln() - kf * tt - lnf[k]).exp()
+            },
+            60.0 * s,
+        );
+        linear_size_collapse(&d, 2.0).points
+    };
+    let (a, b) = (curve(1e4), curve(1e5));
+    // compare ln ψ at the points of the coarser curve with y in [0.3, 2]
+    let mut worst: f64 = 0.0;
+    for &(y, v) in a.iter().filter(|p| p.0 > 0.3 && p.0 < 2.0) {
+        let k = b.partition_point(|p| p.0 < y);
+        let (p, q) = (b[k - 1], b[k]);
+        let lv = p.1.ln() + (q.1.ln() - p.1.ln()) * (y.ln() - p.0.ln()) / (q.0.ln() - p.0.ln());
+        worst = worst.max((v.ln() - lv).abs());
+    }
+    assert!(worst < 0.015, "collapse off by {worst} in ln ψ");
+}

@@ -1,0 +1,208 @@
+//! The fractal dimension from cluster records (mass, radius of gyration),
+//! as in paper fig. 3: factor-2 bins in mass, the mean of ln R_g per bin,
+//! the local slope d ln m / d ln R_g, and a fit over a window with errors
+//! from a bootstrap over independent runs.
+
+use crate::{AnalysisError, fit_line};
+use serde::Serialize;
+
+/// One cluster: the run it came from, its mass and radius of gyration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClusterRecord {
+    /// Index of the independent run.
+    pub run: usize,
+    /// Mass (monomer units).
+    pub mass: f64,
+    /// Radius of gyration.
+    pub rg: f64,
+}
+
+/// Clusters with masses in `[m_lo, m_hi)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MassBin {
+    /// Lower edge.
+    pub m_lo: f64,
+    /// Upper edge.
+    pub m_hi: f64,
+    /// Mean of ln m over the bin's clusters.
+    pub ln_m: f64,
+    /// Mean of ln R_g.
+    pub ln_rg: f64,
+    /// Standard error of that mean (NaN for one cluster).
+    pub ln_rg_err: f64,
+    /// Number of clusters.
+    pub n: usize,
+}
+
+/// Bins records by mass in factor-`factor` bins starting at the smallest
+/// mass (empty bins are left out).
+pub fn bin_by_mass(records: &[ClusterRecord], factor: f64) -> Vec<MassBin> {
+    assert!(factor > 1.0);
+    let valid: Vec<&ClusterRecord> = records
+        .iter()
+        .filter(|r| r.mass > 0.0 && r.rg > 0.0)
+        .collect();
+    let Some(m0) = valid.iter().map(|r| r.mass).reduce(f64::min) else {
+        return Vec::new();
+    };
+    let mut sums: std::collections::BTreeMap<i64, (f64, f64, f64, usize)> = Default::default();
+    for r in valid {
+        let k = ((r.mass / m0).ln() / factor.ln() + 1e-9).floor() as i64;
+        let e = sums.entry(k).or_insert((0.0, 0.0, 0.0, 0));
+        let lr = r.rg.ln();
+        e.0 += r.mass.ln();
+        e.1 += lr;
+        e.2 += lr * lr;
+        e.3 += 1;
+    }
+    sums.into_iter()
+        .map(|(k, (sm, s1, s2, n))| {
+            let nf = n as f64;
+            let mean = s1 / nf;
+            let var = if n > 1 {
+                (s2 - nf * mean * mean).max(0.0) / (nf - 1.0)
+            } else {
+                f64::NAN
+            };
+            MassBin {
+                m_lo: m0 * factor.powi(k as i32),
+                m_hi: m0 * factor.powi(k as i32 + 1),
+                ln_m: sm / nf,
+                ln_rg: mean,
+                ln_rg_err: (var / nf).sqrt(),
+                n,
+            }
+        })
+        .collect()
+}
+
+/// The local fractal dimension between neighbouring mass bins.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LocalDf {
+    /// Geometric mean mass of the two bins.
+    pub m: f64,
+    /// d ln m / d ln R_g.
+    pub df: f64,
+    /// Its standard error from the bins' errors of ln R_g.
+    pub df_err: f64,
+}
+
+/// `d_f = Δ ln m / Δ ln R_g` between successive bins (paper fig. 3, right).
+pub fn local_df(bins: &[MassBin]) -> Vec<LocalDf> {
+    bins.windows(2)
+        .filter_map(|w| {
+            let dlr = w[1].ln_rg - w[0].ln_rg;
+            if dlr <= 0.0 {
+                return None;
+            }
+            let dlm = w[1].ln_m - w[0].ln_m;
+            let df = dlm / dlr;
+            let err = (w[0].ln_rg_err.powi(2) + w[1].ln_rg_err.powi(2)).sqrt();
+            Some(LocalDf {
+                m: (0.5 * (w[0].ln_m + w[1].ln_m)).exp(),
+                df,
+                df_err: df * err / dlr,
+            })
+        })
+        .collect()
+}
+
+/// A fitted fractal dimension.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DfFit {
+    /// d_f = 1 / (d ln R_g / d ln m).
+    pub df: f64,
+    /// Standard error: the spread over bootstrap resamples of the runs when
+    /// there are several runs, else from the regression residuals.
+    pub df_err: f64,
+    /// Mass window `[lo, hi]` of the bins used.
+    pub window: (f64, f64),
+    /// Bins in the window.
+    pub bins: usize,
+    /// Independent runs.
+    pub runs: usize,
+    /// Whether `df_err` is a bootstrap over runs.
+    pub bootstrap: bool,
+}
+
+fn fit_bins(bins: &[MassBin], window: (f64, f64)) -> Option<(f64, f64, usize)> {
+    let pts: Vec<(f64, f64)> = bins
+        .iter()
+        .filter(|b| b.ln_m.exp() >= window.0 && b.ln_m.exp() <= window.1)
+        .map(|b| (b.ln_m, b.ln_rg))
+        .collect();
+    let f = fit_line(&pts)?;
+    (f.slope > 0.0).then(|| (1.0 / f.slope, f.slope_err / (f.slope * f.slope), pts.len()))
+}
+
+/// Fits `ln R_g = c + ln m / d_f` over the factor-2 bins whose mean mass lies
+/// in `window`. With several runs the error is the standard deviation of
+/// d_f over `resamples` bootstrap resamples of whole runs (seeded, so
+/// reproducible); with one run it comes from the residuals.
+pub fn fit_df(
+    records: &[ClusterRecord],
+    window: (f64, f64),
+    resamples: usize,
+) -> Result<DfFit, AnalysisError> {
+    let bins = bin_by_mass(records, 2.0);
+    let too_few = |found| AnalysisError::TooFewPoints {
+        what: "fractal dimension fit",
+        found,
+        needed: 3,
+        lo: window.0,
+        hi: window.1,
+    };
+    let (df, err, n) = fit_bins(&bins, window).ok_or(too_few(0))?;
+    if n < 3 {
+        return Err(too_few(n));
+    }
+    let mut runs: Vec<usize> = records.iter().map(|r| r.run).collect();
+    runs.sort_unstable();
+    runs.dedup();
+    if runs.len() < 2 || resamples == 0 {
+        return Ok(DfFit {
+            df,
+            df_err: err,
+            window,
+            bins: n,
+            runs: runs.len(),
+            bootstrap: false,
+        });
+    }
+    let mut rng = SplitMix64(0x5eed_d1f5);
+    let mut values = Vec::with_capacity(resamples);
+    for _ in 0..resamples {
+        let mut sample = Vec::with_capacity(records.len());
+        for _ in 0..runs.len() {
+            let pick = runs[(rng.next() % runs.len() as u64) as usize];
+            sample.extend(records.iter().filter(|r| r.run == pick));
+        }
+        if let Some((d, _, _)) = fit_bins(&bin_by_mass(&sample, 2.0), window) {
+            values.push(d);
+        }
+    }
+    let k = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / k;
+    let sd = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (k - 1.0)).sqrt();
+    Ok(DfFit {
+        df,
+        df_err: sd,
+        window,
+        bins: n,
+        runs: runs.len(),
+        bootstrap: true,
+    })
+}
+
+/// A small, portable PRNG for the bootstrap (Steele et al. 2014).
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+}
