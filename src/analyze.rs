@@ -7,8 +7,9 @@ use clap::Args;
 use serde_json::json;
 use smolsed_analysis::theory::diffsed_exponents;
 use smolsed_analysis::{
-    BinCount, Distribution, ScalingPoint, SmallXShape, Window, collapse_spread, fit_growth,
-    fit_tail, fit_tau, predicted_tau, scaling_moment, small_x_shape,
+    BinCount, ClusterRecord, Distribution, ScalingPoint, SmallXShape, Window, bin_by_mass,
+    collapse_spread, cumulative_tail, fit_df, fit_growth, fit_tail, fit_tau, linear_size_collapse,
+    local_df, local_slopes, predicted_tau, scaling_moment, small_x_shape,
 };
 use std::path::{Path, PathBuf};
 
@@ -17,7 +18,7 @@ use std::path::{Path, PathBuf};
 pub struct AnalyzeArgs {
     /// A run directory (with run.json, moments.csv, distribution.csv).
     pub dir: PathBuf,
-    /// Window of x = m/s for τ, `lo:hi` [default: 3/s:0.01, the paper's x ≤ 10⁻² without the initial masses 1 and 2].
+    /// Window of x = m/s for τ, `lo:hi` [default: 3/s:0.01, the paper's x ≤ 10⁻² without the initial masses 1 and 2; 3/s:30/s when s < 3000 leaves less than a decade].
     #[arg(long)]
     pub tau_window: Option<String>,
     /// Window of x for the tail fit φ ~ x^-θ e^-δx [default: 1:5].
@@ -26,6 +27,9 @@ pub struct AnalyzeArgs {
     /// Window of x where the collapse of the output times is measured [default: 0.1:3].
     #[arg(long)]
     pub collapse_window: Option<String>,
+    /// Mass window for the fractal dimension from clusters.csv, `lo:hi` [default: 10 to a tenth of the largest mass].
+    #[arg(long)]
+    pub df_window: Option<String>,
 }
 
 fn parse_window(text: Option<&str>, default: Window, name: &str) -> anyhow::Result<Window> {
@@ -164,9 +168,11 @@ pub fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
     let (t_last, s_last, last) = curves.last().unwrap();
     let tau_w = parse_window(
         args.tau_window.as_deref(),
+        // the paper's x ≤ 10⁻² without the initial masses 1 and 2, widened to
+        // a decade of mass when s is too small for that
         Window {
             lo: 3.0 / s_last,
-            hi: 1e-2,
+            hi: 1e-2f64.max(30.0 / s_last),
         },
         "tau-window",
     )?;
@@ -199,6 +205,78 @@ pub fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
     let tau_pred = predicted_tau(p_lambda, growth.w, mu);
     let curve_points: Vec<Vec<ScalingPoint>> = curves.iter().map(|c| c.2.clone()).collect();
     let (spread, spread_n) = collapse_spread(&curve_points, coll_w).map_err(fail)?;
+
+    // the fractal dimension, when the engine recorded its clusters
+    let clusters_path = dir.join("clusters.csv");
+    let fractal = if clusters_path.is_file() {
+        let rows = read_columns(&clusters_path, &["run", "mass", "rg"], &[])?;
+        let records: Vec<ClusterRecord> = rows
+            .iter()
+            .map(|r| ClusterRecord {
+                run: r[0] as usize,
+                mass: r[1],
+                rg: r[2],
+            })
+            .collect();
+        let m_max = records.iter().map(|r| r.mass).fold(0.0, f64::max);
+        let default = Window {
+            lo: 10.0,
+            hi: (m_max / 10.0).max(20.0),
+        };
+        let w = parse_window(args.df_window.as_deref(), default, "df-window")?;
+        let fit = fit_df(&records, (w.lo, w.hi), 200).map_err(fail)?;
+        let local = local_df(&bin_by_mass(&records, 2.0));
+        write_atomic(dir, "fractal.csv", |out| {
+            writeln!(out, "m,df,df_err")?;
+            for l in &local {
+                writeln!(out, "{:.6e},{:.6e},{:.6e}", l.m, l.df, l.df_err)?;
+            }
+            Ok(())
+        })?;
+        Some(fit)
+    } else {
+        None
+    };
+    // d_f for the linear-size distribution: measured, else the kernel's
+    let size_df = fractal
+        .map(|f| f.df)
+        .or_else(|| meta["parameters"]["kernel"]["df"].as_f64());
+
+    write_atomic(dir, "local_slope.csv", |w| {
+        writeln!(w, "t,s,x,slope")?;
+        for (t, s, pts) in &curves {
+            for (x, slope) in local_slopes(pts) {
+                writeln!(w, "{t:.12e},{s:.12e},{x:.12e},{slope:.12e}")?;
+            }
+        }
+        Ok(())
+    })?;
+    write_atomic(dir, "cumulative.csv", |w| {
+        writeln!(w, "t,s,x,integral")?;
+        for (t, s, pts) in &curves {
+            for (x, c) in cumulative_tail(pts) {
+                writeln!(w, "{t:.12e},{s:.12e},{x:.12e},{c:.12e}")?;
+            }
+        }
+        Ok(())
+    })?;
+    if let Some(df) = size_df {
+        write_atomic(dir, "linear_size.csv", |w| {
+            writeln!(w, "t,s,d_star,m2,y,psi")?;
+            for d in &dists {
+                let c = linear_size_collapse(d, df);
+                let s = curves.iter().find(|c| c.0 == d.t).map_or(f64::NAN, |c| c.1);
+                for (y, psi) in &c.points {
+                    writeln!(
+                        w,
+                        "{:.12e},{s:.12e},{:.12e},{:.12e},{y:.12e},{psi:.12e}",
+                        d.t, c.d_star, c.m2
+                    )?;
+                }
+            }
+            Ok(())
+        })?;
+    }
 
     write_atomic(dir, "scaling.csv", |w| {
         writeln!(w, "t,s,x,phi")?;
@@ -238,6 +316,13 @@ pub fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
         "collapse_window": [coll_w.lo, coll_w.hi],
         "collapse_grid_points": spread_n,
         "output_times": curves.len(),
+        "df": fractal.map(|f| f.df),
+        "df_err": fractal.map(|f| f.df_err),
+        "df_window": fractal.map(|f| [f.window.0, f.window.1]),
+        "df_bins": fractal.map(|f| f.bins),
+        "df_runs": fractal.map(|f| f.runs),
+        "df_error_is_bootstrap": fractal.map(|f| f.bootstrap),
+        "linear_size_df": size_df,
     });
     write_atomic(dir, "exponents.json", |w| {
         serde_json::to_writer_pretty(&mut *w, &out)?;

@@ -156,3 +156,66 @@ fn theory_table_matches_the_closed_forms() {
         assert_eq!(o.status.code(), Some(2), "{bad:?}");
     }
 }
+
+/// With a `clusters.csv` (here: random walks, d_f = 2, in four runs) the
+/// analysis adds d_f with bootstrap errors, the local d_f and the
+/// linear-size collapse.
+#[test]
+fn cluster_records_give_the_fractal_dimension() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &["run", "--s-values", "20,50,150", "--out", "p"],
+    );
+    assert!(o.status.success());
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let mut csv = String::from("run,t,mass,rods,rg,r_enc\n");
+    for run in 0..4 {
+        for k in 3..=11 {
+            for j in 0..10 {
+                let n = ((1usize << k) as f64 * (1.0 + j as f64 / 10.0)) as usize;
+                let mut p = [0i64; 3];
+                let mut pts = Vec::with_capacity(n);
+                for _ in 0..n {
+                    let r = next();
+                    p[(r % 3) as usize] += if (r >> 8) & 1 == 0 { 1 } else { -1 };
+                    pts.push(p);
+                }
+                let c: Vec<f64> = (0..3)
+                    .map(|a| pts.iter().map(|q| q[a] as f64).sum::<f64>() / n as f64)
+                    .collect();
+                let rg = (pts
+                    .iter()
+                    .map(|q| (0..3).map(|a| (q[a] as f64 - c[a]).powi(2)).sum::<f64>())
+                    .sum::<f64>()
+                    / n as f64)
+                    .sqrt();
+                csv.push_str(&format!("{run},0,{n},{n},{rg},{rg}\n"));
+            }
+        }
+    }
+    std::fs::write(tmp.path().join("p/clusters.csv"), csv).unwrap();
+    let o = smolsed(tmp.path(), &["analyze", "p", "--df-window", "32:4096"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let e = exponents(&tmp.path().join("p"));
+    let (df, err) = (e["df"].as_f64().unwrap(), e["df_err"].as_f64().unwrap());
+    assert!(
+        err > 0.0 && err < 0.15 && (df - 2.0).abs() < 3.0 * err,
+        "d_f = {df} ± {err}"
+    );
+    assert_eq!(e["df_runs"], 4);
+    for f in [
+        "fractal.csv",
+        "linear_size.csv",
+        "local_slope.csv",
+        "cumulative.csv",
+    ] {
+        assert!(tmp.path().join("p").join(f).is_file(), "{f}");
+    }
+}
