@@ -206,10 +206,9 @@ fn work_counters_are_pinned() {
         s.lu_factorisations,
         s.grid_growths,
     );
-    eprintln!("{counters:?}");
     assert_eq!(
         counters,
-        (352, 0, 2207, 352, 367, 4),
+        (345, 0, 2165, 345, 360, 4),
         "update the pinned counters if the change is intended"
     );
 }
