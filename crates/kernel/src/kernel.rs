@@ -14,6 +14,23 @@ pub trait Kernel: Debug + Send + Sync {
 
     /// Short name written to `run.json`.
     fn name(&self) -> &str;
+
+    /// An upper bound of K over the box `[x_lo, x_hi] × [y_lo, y_hi]`, used
+    /// as the majorant of acceptance–rejection sampling (the Monte Carlo
+    /// checks every proposal against it and fails loudly if it is not a
+    /// bound). The default, 1.5 × the largest value on a 9 × 9 grid of the
+    /// box, suits smooth kernels; the built-in kernels give exact bounds.
+    fn bound(&self, x: (f64, f64), y: (f64, f64)) -> f64 {
+        let mut max = 0.0f64;
+        for a in 0..9 {
+            for b in 0..9 {
+                let xv = x.0 + (x.1 - x.0) * a as f64 / 8.0;
+                let yv = y.0 + (y.1 - y.0) * b as f64 / 8.0;
+                max = max.max(self.rate(xv, yv));
+            }
+        }
+        1.5 * max
+    }
 }
 
 /// The built-in kernels of DESIGN.md.
@@ -112,6 +129,25 @@ impl Kernel for BuiltinKernel {
         }
     }
 
+    /// Exact bounds: every built-in kernel is monotone in each factor, so its
+    /// maximum over a box is at a corner or a product of corner maxima.
+    fn bound(&self, x: (f64, f64), y: (f64, f64)) -> f64 {
+        match *self {
+            Self::Constant => 1.0,
+            Self::Sum => x.1 + y.1,
+            Self::Product => x.1 * y.1,
+            Self::Diffsed { alpha, df } => {
+                // |x^a − y^a| is largest at one of the two off corners;
+                // (x^{1/d} + y^{1/d})² at the upper corner
+                let a = alpha - 1.0 / df;
+                let f = |v: f64| v.powf(a);
+                let diff = (f(x.0) - f(y.1)).abs().max((f(x.1) - f(y.0)).abs());
+                let s = x.1.powf(1.0 / df) + y.1.powf(1.0 / df);
+                diff * s * s
+            }
+        }
+    }
+
     fn name(&self) -> &str {
         match self {
             Self::Constant => "constant",
@@ -193,6 +229,19 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn bounds_bound_the_kernels(
+            x0 in 1.0f64..1e4, dx in 0.0f64..1e4, y0 in 1.0f64..1e4, dy in 0.0f64..1e4,
+            u in 0.0f64..1.0, v in 0.0f64..1.0, alpha in 0.05f64..1.0, df in 1.5f64..3.0,
+        ) {
+            for k in [BuiltinKernel::Constant, BuiltinKernel::Sum, BuiltinKernel::Product,
+                      BuiltinKernel::diffsed(alpha, Some(df)).unwrap()] {
+                let b = k.bound((x0, x0 + dx), (y0, y0 + dy));
+                let val = k.rate(x0 + u * dx, y0 + v * dy);
+                prop_assert!(val <= b * (1.0 + 1e-12), "{k:?}: {val} > {b}");
+            }
+        }
+
         #[test]
         fn kernels_are_symmetric_and_homogeneous(
             x in 1.0f64..1e6, y in 1.0f64..1e6, c in 0.1f64..100.0,

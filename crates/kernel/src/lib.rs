@@ -28,3 +28,14 @@ pub use error::KernelError;
 pub const MAX_BINS: usize = 4000;
 pub use grid::{Bin, BinKind, GridSpec, MassGrid};
 pub use kernel::{BuiltinKernel, Kernel, KernelMatrix, self_consistent_df};
+
+/// When an engine writes output; the run ends at the last one. Shared by
+/// every engine so that a run's stop condition means the same everywhere.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Outputs {
+    /// At these times (increasing, positive).
+    Times(Vec<f64>),
+    /// When s = M2/M1 reaches each of these values (increasing).
+    SValues(Vec<f64>),
+}

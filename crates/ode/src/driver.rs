@@ -8,7 +8,7 @@ use crate::system::Stats;
 use crate::tableau::{DORMAND_PRINCE_54, RODAS4};
 use crate::{Init, initial_state};
 use crate::{OdeError, Scheme, Sectional};
-use smolsed_kernel::{GridSpec, Kernel, MassGrid};
+use smolsed_kernel::{GridSpec, Kernel, MassGrid, Outputs};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -41,16 +41,6 @@ impl Method {
             Method::Dopri54 => DORMAND_PRINCE_54.name,
         }
     }
-}
-
-/// When to write output; the run ends at the last one.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Outputs {
-    /// At these times (increasing, positive).
-    Times(Vec<f64>),
-    /// When s = M2/M1 reaches each of these values (increasing).
-    SValues(Vec<f64>),
 }
 
 /// Solver settings, validated by [`SolverOptions::validate`].

@@ -30,8 +30,7 @@ pub mod tableau;
 
 pub use controller::{PiController, error_norm};
 pub use driver::{
-    Method, Outputs, Snapshot, Solution, SolverOptions, StopReason, solve, solve_from_init,
-    weight_average,
+    Method, Snapshot, Solution, SolverOptions, StopReason, solve, solve_from_init, weight_average,
 };
 pub use error::OdeError;
 pub use explicit::ExplicitRk;
@@ -39,4 +38,5 @@ pub use init::{Init, add_point, initial_state};
 pub use lu::DenseLu;
 pub use rosenbrock::Rosenbrock;
 pub use sectional::{DOF, Scheme, Sectional, holds_a_point_mass};
+pub use smolsed_kernel::Outputs;
 pub use system::{OdeSystem, Stats};
