@@ -61,6 +61,15 @@ pub struct RunArgs {
     /// Absolute tolerance [default: 1e-12 × n0].
     #[arg(long, allow_negative_numbers = true)]
     pub atol: Option<f64>,
+    /// (mc) Initial clusters per run [default: 100000].
+    #[arg(long, allow_negative_numbers = true)]
+    pub particles: Option<usize>,
+    /// (mc) Independent runs [default: 8].
+    #[arg(long, allow_negative_numbers = true)]
+    pub runs: Option<usize>,
+    /// (mc) Random seed; run r uses the seed's stream advanced by r jumps [default: 20040821].
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Output directory [default: a new runs/run-NNNN].
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -107,6 +116,9 @@ impl RunArgs {
             scheme,
             rtol,
             atol,
+            particles,
+            runs,
+            seed,
             out
         );
         self.force |= file.force;
@@ -114,7 +126,21 @@ impl RunArgs {
     }
 }
 
-/// A validated run: every parameter after defaults.
+/// The parameters every engine shares, validated.
+#[derive(Debug, Clone, Serialize)]
+pub struct CommonConfig {
+    pub kernel: BuiltinKernel,
+    pub init: Init,
+    pub n0: f64,
+    pub grid: GridSpec,
+    pub outputs: Outputs,
+    #[serde(skip)]
+    pub out: Option<PathBuf>,
+    #[serde(skip)]
+    pub force: bool,
+}
+
+/// A validated `smolsed run`: every parameter after defaults.
 #[derive(Debug, Clone, Serialize)]
 pub struct RunConfig {
     pub kernel: BuiltinKernel,
@@ -156,10 +182,10 @@ fn increasing(name: &str, v: &[f64]) -> anyhow::Result<()> {
     Ok(())
 }
 
-impl RunConfig {
-    /// Applies defaults and checks every parameter; errors are usage errors.
-    pub fn resolve(args: RunArgs) -> anyhow::Result<Self> {
-        let args = args.merge_config_file()?;
+impl CommonConfig {
+    /// Applies defaults to the shared parameters and checks them; errors
+    /// are usage errors.
+    pub fn resolve(args: &RunArgs) -> anyhow::Result<Self> {
         let kernel_name = args.kernel.as_deref().unwrap_or("diffsed");
         let alpha = args.alpha.unwrap_or(0.55);
         if kernel_name != "diffsed" && (args.alpha.is_some() || args.df.is_some()) {
@@ -193,34 +219,7 @@ impl RunConfig {
             max_mass: args.max_mass,
         };
         grid.validate().map_err(|e| usage(e.to_string()))?;
-        let scheme = match args.scheme.as_deref().unwrap_or("galerkin") {
-            "galerkin" | "dg" => Scheme::Galerkin,
-            "fixed-pivot" | "fp" => Scheme::FixedPivot,
-            other => {
-                return Err(usage(format!(
-                    "unknown scheme '{other}' (expected galerkin or fixed-pivot)"
-                )));
-            }
-        };
-        let mut solver = SolverOptions::defaults(n0);
-        solver.method = match &args.method {
-            Some(m) => Method::from_name(m).map_err(|e| usage(e.to_string()))?,
-            // measured (validation/README.md): the explicit method is fastest
-            // with the Galerkin scheme; fixed pivot's heavy tail pushes the
-            // grid far out, where the top bins make the system stiff
-            None if scheme == Scheme::FixedPivot => Method::Rodas4,
-            None => Method::Dopri54,
-        };
-        if let Some(r) = args.rtol {
-            solver.rtol = r;
-        }
-        if let Some(a) = args.atol {
-            solver.atol = a;
-        }
-        solver.validate().map_err(|e| usage(e.to_string()))?;
-        solver.negative_tolerance = solver.negative_tolerance.max(10.0 * solver.atol);
-
-        let outputs = match (args.times, args.s_values) {
+        let outputs = match (args.times.clone(), args.s_values.clone()) {
             (Some(_), Some(_)) => {
                 return Err(usage("give either --times or --s-values, not both"));
             }
@@ -268,6 +267,74 @@ impl RunConfig {
                 init.max_mass()
             )));
         }
+        Ok(CommonConfig {
+            kernel,
+            init,
+            n0,
+            grid,
+            outputs,
+            out: args.out.clone(),
+            force: args.force,
+        })
+    }
+}
+
+/// Refuses flags of the other engines.
+fn reject(given: &[(&str, bool)], engine: &str) -> anyhow::Result<()> {
+    match given.iter().find(|g| g.1) {
+        Some((flag, _)) => Err(usage(format!("{flag} does not apply to smolsed {engine}"))),
+        None => Ok(()),
+    }
+}
+
+impl RunConfig {
+    /// Applies defaults and checks every parameter; errors are usage errors.
+    pub fn resolve(args: RunArgs) -> anyhow::Result<Self> {
+        let args = args.merge_config_file()?;
+        reject(
+            &[
+                ("--particles", args.particles.is_some()),
+                ("--runs", args.runs.is_some()),
+                ("--seed", args.seed.is_some()),
+            ],
+            "run",
+        )?;
+        let CommonConfig {
+            kernel,
+            init,
+            n0,
+            grid,
+            outputs,
+            out,
+            force,
+        } = CommonConfig::resolve(&args)?;
+        let scheme = match args.scheme.as_deref().unwrap_or("galerkin") {
+            "galerkin" | "dg" => Scheme::Galerkin,
+            "fixed-pivot" | "fp" => Scheme::FixedPivot,
+            other => {
+                return Err(usage(format!(
+                    "unknown scheme '{other}' (expected galerkin or fixed-pivot)"
+                )));
+            }
+        };
+        let mut solver = SolverOptions::defaults(n0);
+        solver.method = match &args.method {
+            Some(m) => Method::from_name(m).map_err(|e| usage(e.to_string()))?,
+            // measured (validation/README.md): the explicit method is fastest
+            // with the Galerkin scheme; fixed pivot's heavy tail pushes the
+            // grid far out, where the top bins make the system stiff
+            None if scheme == Scheme::FixedPivot => Method::Rodas4,
+            None => Method::Dopri54,
+        };
+        if let Some(r) = args.rtol {
+            solver.rtol = r;
+        }
+        if let Some(a) = args.atol {
+            solver.atol = a;
+        }
+        solver.validate().map_err(|e| usage(e.to_string()))?;
+        solver.negative_tolerance = solver.negative_tolerance.max(10.0 * solver.atol);
+
         Ok(RunConfig {
             kernel,
             init,
@@ -276,8 +343,8 @@ impl RunConfig {
             outputs,
             scheme,
             solver,
-            out: args.out,
-            force: args.force,
+            out,
+            force,
         })
     }
 }

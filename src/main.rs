@@ -7,6 +7,7 @@
 
 mod analyze;
 mod config;
+mod mc_cmd;
 mod output;
 mod run;
 mod theory_cmd;
@@ -26,6 +27,8 @@ struct Cli {
 enum Command {
     /// Integrate the mean-field rate equations (paper eq. 6) and write a run directory.
     Run(Box<config::RunArgs>),
+    /// Run the Marcus-Lushnikov Monte Carlo of the same kernel (an exact stochastic cross-check).
+    Mc(Box<config::RunArgs>),
     /// Fit the scaling function, tau, the tail and the growth law of a run directory.
     Analyze(analyze::AnalyzeArgs),
     /// Print the kernel exponents mu, nu, lambda and the self-consistent d_f (paper eqs. 8-11).
@@ -68,6 +71,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Some(Command::Run(args)) => run::run(*args),
+        Some(Command::Mc(args)) => mc_cmd::mc(*args),
         Some(Command::Analyze(args)) => analyze::analyze(args),
         Some(Command::Theory(args)) => theory_cmd::theory(args),
         None => run::run(config::RunArgs::default()),

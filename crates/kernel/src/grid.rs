@@ -189,6 +189,30 @@ impl MassGrid {
         self.bins.len() - before
     }
 
+    /// Adds `weight` clusters of mass `m` to per-bin `counts`, the cluster
+    /// occupying `[m − ½, m + ½]` as integer bins do (DESIGN.md): a mass whose
+    /// unit interval straddles a geometric edge is shared in proportion. This
+    /// is how every engine bins integer masses, so binned counts compare
+    /// between engines without the comb of one to three masses per narrow
+    /// cell. Mass past the top is not counted (returns the weight left out).
+    pub fn deposit(&self, m: f64, weight: f64, counts: &mut [f64]) -> f64 {
+        assert_eq!(counts.len(), self.bins.len());
+        let (a, b) = (m - 0.5, m + 0.5);
+        let Some(mut k) = self.locate(a.max(0.5)) else {
+            return weight;
+        };
+        let mut left = weight;
+        while k < self.bins.len() && self.bins[k].lo < b {
+            let overlap = b.min(self.bins[k].hi) - a.max(self.bins[k].lo);
+            if overlap > 0.0 {
+                counts[k] += weight * overlap;
+                left -= weight * overlap;
+            }
+            k += 1;
+        }
+        left.max(0.0)
+    }
+
     /// Index of the bin holding mass `m`, or `None` above the top (or below ½).
     /// A mass exactly on an edge belongs to the bin above it.
     pub fn locate(&self, m: f64) -> Option<usize> {
@@ -269,6 +293,17 @@ mod tests {
                 "B = {b}, K = {k}"
             );
         }
+    }
+
+    #[test]
+    fn deposit_shares_a_unit_interval() {
+        let g = MassGrid::new(spec(4, 5, None), 100.0).unwrap();
+        let mut counts = vec![0.0; g.len()];
+        for m in 1..60 {
+            assert_eq!(g.deposit(m as f64, 1.0, &mut counts), 0.0);
+        }
+        assert!((counts.iter().sum::<f64>() - 59.0).abs() < 1e-12);
+        assert_eq!(counts[..4], [1.0, 1.0, 1.0, 1.0]);
     }
 
     #[test]

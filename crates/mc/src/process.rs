@@ -273,9 +273,7 @@ impl Process {
     pub fn snapshot(&self, t: f64, grid: &MassGrid) -> RunOutput {
         let mut counts = vec![0.0; grid.len()];
         for m in self.masses() {
-            if let Some(b) = grid.locate(m as f64) {
-                counts[b] += 1.0;
-            }
+            grid.deposit(m as f64, 1.0, &mut counts);
         }
         let v = self.volume;
         counts.iter_mut().for_each(|c| *c /= v);

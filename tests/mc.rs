@@ -1,0 +1,167 @@
+//! `smolsed mc`: agreement with `smolsed run`, reproducibility, bad input.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn smolsed(dir: &Path, args: &[&str], threads: Option<&str>) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_smolsed"));
+    c.args(args).current_dir(dir);
+    if let Some(t) = threads {
+        c.env("RAYON_NUM_THREADS", t);
+    }
+    c.output().expect("the binary runs")
+}
+
+fn csv(path: &Path) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+/// ODE and MC for diffsed (α = 0.55 and 0.45, self-consistent d_f, rods):
+/// M0, M2, s(t) and the binned distribution agree within the MC's standard
+/// errors up to s = 10³.
+#[test]
+fn ode_and_mc_agree_for_diffsed() {
+    let tmp = tempfile::tempdir().unwrap();
+    for alpha in ["0.55", "0.45"] {
+        let s = "20,50,150,400,1000";
+        let common = ["--alpha", alpha, "--s-values", s];
+        let ode = format!("ode-{alpha}");
+        let mc = format!("mc-{alpha}");
+        let mut a = vec!["run", "--out", &ode];
+        a.extend(common);
+        assert!(smolsed(tmp.path(), &a, None).status.success());
+        let mut a = vec!["mc", "--out", &mc];
+        a.extend(common);
+        let o = smolsed(tmp.path(), &a, None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let m_ode = csv(&tmp.path().join(&ode).join("moments.csv"));
+        let m_mc = csv(&tmp.path().join(&mc).join("moments.csv"));
+        assert_eq!(m_ode.len(), 5);
+        assert_eq!(m_mc.len(), 5);
+        for (o, m) in m_ode.iter().zip(&m_mc) {
+            // columns: t,m0,m1,m2,s,m0_se,m1_se,m2_se,s_se,t_se
+            let z_t = (o[0] - m[0]) / m[9];
+            let z_m0 = (o[1] - m[1]) / m[5];
+            assert!(
+                z_t.abs() < 4.0 && z_m0.abs() < 4.0,
+                "α={alpha} s={}: z(t) = {z_t:.2}, z(M0) = {z_m0:.2}",
+                o[4]
+            );
+            // M2 = s·M1 at equal s: the MC overshoots the target by one event
+            let z_m2 = (o[3] - m[3]) / m[7].max(1e-12 * o[3]);
+            assert!(
+                z_m2.abs() < 4.0 || (o[3] / m[3] - 1.0).abs() < 1e-3,
+                "α={alpha}: z(M2) = {z_m2:.2}"
+            );
+        }
+        let d_ode = csv(&tmp.path().join(&ode).join("distribution.csv"));
+        let d_mc = csv(&tmp.path().join(&mc).join("distribution.csv"));
+        let (mut compared, mut outliers) = (0, 0);
+        for m in &d_mc {
+            // t,bin,m_lo,m_hi,m,count,density,count_se — match by output index and bin
+            let se = m[7];
+            if se <= 0.0 || m[5] <= 0.0 {
+                continue;
+            }
+            let out_index = m_mc.iter().position(|r| r[0] == m[0]).unwrap();
+            let t_ode = m_ode[out_index][0];
+            if let Some(o) = d_ode.iter().find(|o| o[0] == t_ode && o[1] == m[1]) {
+                compared += 1;
+                if ((o[5] - m[5]) / se).abs() > 5.0 {
+                    outliers += 1;
+                }
+            }
+        }
+        assert!(compared > 100, "α={alpha}: only {compared} bins compared");
+        assert!(
+            outliers * 50 <= compared,
+            "α={alpha}: {outliers} of {compared} bins beyond 5 SE"
+        );
+    }
+}
+
+#[test]
+fn same_seed_same_files_whatever_the_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let args = |out: &'static str, seed: &'static str| {
+        vec![
+            "mc",
+            "--particles",
+            "20000",
+            "--runs",
+            "4",
+            "--s-values",
+            "20,50",
+            "--seed",
+            seed,
+            "--out",
+            out,
+        ]
+    };
+    assert!(
+        smolsed(tmp.path(), &args("a", "5"), Some("1"))
+            .status
+            .success()
+    );
+    assert!(
+        smolsed(tmp.path(), &args("b", "5"), Some("2"))
+            .status
+            .success()
+    );
+    assert!(
+        smolsed(tmp.path(), &args("c", "6"), Some("2"))
+            .status
+            .success()
+    );
+    for f in ["moments.csv", "distribution.csv"] {
+        let a = std::fs::read(tmp.path().join("a").join(f)).unwrap();
+        let b = std::fs::read(tmp.path().join("b").join(f)).unwrap();
+        let c = std::fs::read(tmp.path().join("c").join(f)).unwrap();
+        assert_eq!(a, b, "{f} differs between 1 and 2 threads");
+        assert_ne!(a, c, "{f} is the same for two seeds");
+    }
+}
+
+#[test]
+fn mc_bad_input_gets_one_line_exit_2_and_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["--particles", "0"], "particles"),
+        (&["--particles", "-5"], "particles"),
+        (&["--runs", "0"], "runs"),
+        (&["--runs", "-1"], "runs"),
+        (
+            &["--particles", "1000", "--s-values", "2000"],
+            "cannot exceed the total mass",
+        ),
+        (&["--method", "rodas4"], "does not apply to smolsed mc"),
+        (&["--max-mass", "100"], "does not apply to smolsed mc"),
+        (&["--alpha", "nan"], "alpha"),
+        (&["--kernel", "nope"], "unknown kernel"),
+        (&["--s-values", "1.0"], "below the initial s"),
+        (&["--init", "monodisperse"], "never evolves"),
+    ];
+    for (args, needle) in cases {
+        let mut full = vec!["mc"];
+        full.extend_from_slice(args);
+        full.extend_from_slice(&["--out", "never"]);
+        let o = smolsed(tmp.path(), &full, None);
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: '{err}' lacks '{needle}'");
+        assert!(!tmp.path().join("never").exists());
+    }
+    // the run command refuses the Monte Carlo's flags
+    let o = smolsed(
+        tmp.path(),
+        &["run", "--particles", "10", "--out", "never"],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(2));
+}
