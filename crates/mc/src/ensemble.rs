@@ -62,6 +62,9 @@ pub struct Ensemble {
     pub wall_seconds: f64,
 }
 
+/// One run's outputs, why it ended, and its counters.
+type RunResult = (Vec<RunOutput>, StopReason, Counters);
+
 fn mean_se(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     let n = values.clone().count() as f64;
     let mean = values.clone().sum::<f64>() / n;
@@ -103,7 +106,7 @@ pub fn run_ensemble(
     let first = options.particles.saturating_sub(masses.len());
     masses.extend(std::iter::repeat_n(components[0].0, first));
     let volume = options.particles as f64 / options.n0;
-    let results: Vec<Result<(Vec<RunOutput>, StopReason, Counters), McError>> = (0..options.runs)
+    let results: Vec<Result<RunResult, McError>> = (0..options.runs)
         .into_par_iter()
         .map(|r| {
             let mut rng = Xoshiro256PlusPlus::seed_from_u64(options.seed);
