@@ -47,6 +47,8 @@ pub struct Process {
     mass2: f64,
     rng: Xoshiro256PlusPlus,
     counters: Counters,
+    /// The majorant total rate computed by the last `next_proposal_time`.
+    rate: f64,
 }
 
 impl std::fmt::Debug for Process {
@@ -99,6 +101,7 @@ impl Process {
             mass2,
             rng,
             counters: Counters::default(),
+            rate: 0.0,
         };
         p.recompute_rows();
         p
@@ -143,21 +146,48 @@ impl Process {
         self.members.iter().flatten().copied()
     }
 
+    /// Updates the row sums of the occupied classes (and of `class`) for a
+    /// change of `delta` members of `class`; rows above the top class are
+    /// rebuilt when the top class rises.
     fn change_count(&mut self, class: usize, delta: f64) {
-        for c in 0..self.n_classes {
-            self.row[c] += self.bound[c * self.n_classes + class] * delta;
+        let n = self.n_classes;
+        for c in 0..=self.top_class.max(class) {
+            self.row[c] += self.bound[c * n + class] * delta;
         }
+    }
+
+    /// `R_c` from scratch over the occupied classes.
+    fn row_of(&self, c: usize) -> f64 {
+        let b = &self.bound[c * self.n_classes..(c + 1) * self.n_classes];
+        (0..=self.top_class)
+            .map(|d| b[d] * self.members[d].len() as f64)
+            .sum::<f64>()
+            - if self.members[c].is_empty() { 0.0 } else { b[c] }
     }
 
     fn add(&mut self, m: u64) {
         let c = MassClasses::of(m);
+        if c > self.top_class {
+            // classes above the old top were not kept up to date
+            self.members[c].push(m);
+            let old_top = self.top_class;
+            self.top_class = c;
+            for k in old_top + 1..=c {
+                self.row[k] = self.row_of(k);
+            }
+            // and the occupied classes gain the new member's terms
+            let n = self.n_classes;
+            for k in 0..=old_top {
+                self.row[k] += self.bound[k * n + c];
+            }
+            return;
+        }
         // the −K̂_cc of R_c applies once the class has a member
         if self.members[c].is_empty() {
             self.row[c] -= self.bound[c * self.n_classes + c];
         }
         self.members[c].push(m);
         self.change_count(c, 1.0);
-        self.top_class = self.top_class.max(c);
     }
 
     fn remove(&mut self, c: usize, k: usize) -> u64 {
@@ -187,6 +217,7 @@ impl Process {
         if rate.is_nan() || rate <= 0.0 || self.clusters < 2 {
             return None;
         }
+        self.rate = rate;
         let u: f64 = self.rng.random();
         Some(self.t - (1.0 - u).ln() / rate)
     }
@@ -196,7 +227,7 @@ impl Process {
     ///
     /// [`next_proposal_time`]: Process::next_proposal_time
     pub fn attempt(&mut self, t_new: f64) -> Result<bool, McError> {
-        let rate = self.majorant_rate();
+        let rate = self.rate;
         self.counters.proposals += 1;
         // class c ∝ n_c R_c, then d ∝ K̂_cd (n_d − δ_cd)
         let target = self.rng.random::<f64>() * rate * 2.0 * self.volume;
