@@ -1,16 +1,9 @@
 //! `smolsed analyze` on real solver output against the exact scaling
 //! functions, and `smolsed theory` against the closed forms.
 
+mod common;
+use common::smolsed;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn smolsed(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_smolsed"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
 
 fn exponents(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("exponents.json")).unwrap()).unwrap()

@@ -2,16 +2,9 @@
 //! contract, and the answer to bad input (one line, exit code 2, nothing
 //! written).
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn smolsed(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_smolsed"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::smolsed;
+use std::process::Output;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
@@ -175,23 +168,5 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
             "diffsed kernel only",
         ),
     ];
-    for (args, needle) in cases {
-        let mut full = vec!["run"];
-        full.extend_from_slice(args);
-        full.extend_from_slice(&["--out", "never"]);
-        let o = smolsed(tmp.path(), &full);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(
-            err.trim_end().lines().count(),
-            1,
-            "{args:?}: not one line: {err}"
-        );
-        assert!(
-            err.to_lowercase().contains(&needle.to_lowercase()),
-            "{args:?}: '{err}' does not mention '{needle}'"
-        );
-        assert!(!tmp.path().join("never").exists(), "{args:?} wrote output");
-        assert!(!tmp.path().join("runs").exists(), "{args:?} wrote output");
-    }
+    common::assert_refused(tmp.path(), "run", cases);
 }

@@ -1,16 +1,8 @@
 //! `smolsed mc`: agreement with `smolsed run`, reproducibility, bad input.
 
+mod common;
+use common::smolsed_with_threads as smolsed;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn smolsed(dir: &Path, args: &[&str], threads: Option<&str>) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_smolsed"));
-    c.args(args).current_dir(dir);
-    if let Some(t) = threads {
-        c.env("RAYON_NUM_THREADS", t);
-    }
-    c.output().expect("the binary runs")
-}
 
 fn csv(path: &Path) -> Vec<Vec<f64>> {
     std::fs::read_to_string(path)
@@ -146,17 +138,7 @@ fn mc_bad_input_gets_one_line_exit_2_and_writes_nothing() {
         (&["--s-values", "1.0"], "below the initial s"),
         (&["--init", "monodisperse"], "never evolves"),
     ];
-    for (args, needle) in cases {
-        let mut full = vec!["mc"];
-        full.extend_from_slice(args);
-        full.extend_from_slice(&["--out", "never"]);
-        let o = smolsed(tmp.path(), &full, None);
-        let err = String::from_utf8_lossy(&o.stderr).into_owned();
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: '{err}' lacks '{needle}'");
-        assert!(!tmp.path().join("never").exists());
-    }
+    common::assert_refused(tmp.path(), "mc", cases);
     // the run command refuses the Monte Carlo's flags
     let o = smolsed(
         tmp.path(),

@@ -12,14 +12,22 @@ fn events(c: &mut Criterion) {
     group.sample_size(10);
     let cases: [(&str, BuiltinKernel, &[u64]); 2] = [
         ("sum", BuiltinKernel::Sum, &[1]),
-        ("diffsed", BuiltinKernel::diffsed(0.55, None).unwrap(), &[1, 2]),
+        (
+            "diffsed",
+            BuiltinKernel::diffsed(0.55, None).unwrap(),
+            &[1, 2],
+        ),
     ];
     for (name, kernel, init) in cases {
         let k: Arc<dyn Kernel> = Arc::new(kernel);
         for n in [10_000usize, 100_000, 1_000_000] {
             let masses: Vec<u64> = (0..n).map(|i| init[i % init.len()]).collect();
             let grid = MassGrid::new(
-                GridSpec { exact_below: 16, bins_per_decade: 20, max_mass: None },
+                GridSpec {
+                    exact_below: 16,
+                    bins_per_decade: 20,
+                    max_mass: None,
+                },
                 2.0 * n as f64,
             )
             .unwrap();
@@ -33,7 +41,8 @@ fn events(c: &mut Criterion) {
             group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
                 b.iter(|| {
                     let mut p = Process::new(k.clone(), &masses, n as f64, rng.clone());
-                    p.run(&Outputs::SValues(vec![100.0]), &grid, 2, |_| {}).unwrap();
+                    p.run(&Outputs::SValues(vec![100.0]), &grid, 2, |_| {})
+                        .unwrap();
                     p.counters().events
                 })
             });

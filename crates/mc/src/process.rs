@@ -162,7 +162,11 @@ impl Process {
         (0..=self.top_class)
             .map(|d| b[d] * self.members[d].len() as f64)
             .sum::<f64>()
-            - if self.members[c].is_empty() { 0.0 } else { b[c] }
+            - if self.members[c].is_empty() {
+                0.0
+            } else {
+                b[c]
+            }
     }
 
     fn add(&mut self, m: u64) {

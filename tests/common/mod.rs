@@ -1,0 +1,45 @@
+//! Helpers shared by the end-to-end tests of the binary.
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs `smolsed args…` in `dir`, with `RAYON_NUM_THREADS` set if given.
+pub fn smolsed_with_threads(dir: &Path, args: &[&str], threads: Option<&str>) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_smolsed"));
+    c.args(args).current_dir(dir);
+    if let Some(t) = threads {
+        c.env("RAYON_NUM_THREADS", t);
+    }
+    c.output().expect("the binary runs")
+}
+
+/// Runs `smolsed args…` in `dir`.
+pub fn smolsed(dir: &Path, args: &[&str]) -> Output {
+    smolsed_with_threads(dir, args, None)
+}
+
+/// Every case `(flags, word)` of `smolsed command flags… --out never` must
+/// fail with exit code 2 and one line on stderr that contains `word`, and
+/// write nothing.
+pub fn assert_refused(dir: &Path, command: &str, cases: &[(&[&str], &str)]) {
+    for (args, needle) in cases {
+        let mut full = vec![command];
+        full.extend_from_slice(args);
+        full.extend_from_slice(&["--out", "never"]);
+        let o = smolsed(dir, &full);
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{args:?}: not one line: {err}"
+        );
+        assert!(
+            err.to_lowercase().contains(&needle.to_lowercase()),
+            "{args:?}: '{err}' does not mention '{needle}'"
+        );
+        assert!(!dir.join("never").exists(), "{args:?} wrote output");
+        assert!(!dir.join("runs").exists(), "{args:?} wrote output");
+    }
+}
