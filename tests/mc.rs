@@ -147,3 +147,32 @@ fn mc_bad_input_gets_one_line_exit_2_and_writes_nothing() {
     );
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Too few particles for the last s-value: the runs stop cleanly below 100
+/// clusters, the outputs reached are written, and run.json says why.
+#[test]
+fn too_few_clusters_stop_cleanly_with_a_message() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &[
+            "mc",
+            "--particles",
+            "1000",
+            "--s-values",
+            "20,500",
+            "--out",
+            "few",
+        ],
+        None,
+    );
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("fell below 100 clusters"));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("few/run.json")).unwrap())
+            .unwrap();
+    assert_eq!(meta["stop_reason"], "too-few-clusters");
+    assert_eq!(meta["outputs"], 1);
+    let moments = std::fs::read_to_string(tmp.path().join("few/moments.csv")).unwrap();
+    assert_eq!(moments.lines().count(), 2);
+}
