@@ -1,0 +1,87 @@
+//! Vectors and uniformly random rotations.
+
+use rand::RngExt;
+
+/// A 3-vector.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Vec3(pub [f64; 3]);
+
+impl Vec3 {
+    /// `a + b`.
+    pub fn add(self, o: Vec3) -> Vec3 {
+        Vec3(std::array::from_fn(|k| self.0[k] + o.0[k]))
+    }
+    /// `a − b`.
+    pub fn sub(self, o: Vec3) -> Vec3 {
+        Vec3(std::array::from_fn(|k| self.0[k] - o.0[k]))
+    }
+    /// `c a`.
+    pub fn scale(self, c: f64) -> Vec3 {
+        Vec3(self.0.map(|v| c * v))
+    }
+    /// `a · b`.
+    pub fn dot(self, o: Vec3) -> f64 {
+        (0..3).map(|k| self.0[k] * o.0[k]).sum()
+    }
+    /// |a|².
+    pub fn norm2(self) -> f64 {
+        self.dot(self)
+    }
+}
+
+/// A rotation as a unit quaternion (w, x, y, z).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rotation([f64; 4]);
+
+impl Rotation {
+    /// A uniformly random rotation (Shoemake 1992, from three uniforms).
+    pub fn random(rng: &mut impl rand::Rng) -> Self {
+        let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+        let tau = std::f64::consts::TAU;
+        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+        Rotation([
+            a * (tau * u2).sin(),
+            a * (tau * u2).cos(),
+            b * (tau * u3).sin(),
+            b * (tau * u3).cos(),
+        ])
+    }
+
+    /// `R v`.
+    pub fn apply(&self, v: Vec3) -> Vec3 {
+        let [w, x, y, z] = self.0;
+        let [a, b, c] = v.0;
+        // v + 2 q × (q × v + w v), q = (x, y, z)
+        let t = [
+            2.0 * (y * c - z * b),
+            2.0 * (z * a - x * c),
+            2.0 * (x * b - y * a),
+        ];
+        Vec3([
+            a + w * t[0] + (y * t[2] - z * t[1]),
+            b + w * t[1] + (z * t[0] - x * t[2]),
+            c + w * t[2] + (x * t[1] - y * t[0]),
+        ])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn rotations_keep_lengths_and_spread_directions_uniformly() {
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(3);
+        let mut mean_z2 = 0.0;
+        let n = 100_000;
+        for _ in 0..n {
+            let r = Rotation::random(&mut rng);
+            let v = r.apply(Vec3([0.0, 0.0, 1.0]));
+            assert!((v.norm2() - 1.0).abs() < 1e-12);
+            mean_z2 += v.0[2] * v.0[2];
+        }
+        // uniform on the sphere: ⟨z²⟩ = 1/3 (SE ≈ 0.3/√n)
+        assert!((mean_z2 / n as f64 - 1.0 / 3.0).abs() < 0.004);
+    }
+}
