@@ -359,9 +359,30 @@ pub fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
         coll_w.hi,
         curves.len()
     );
+    if let Some(f) = fractal {
+        println!(
+            "  fractal dim.  d_f = {:.4} ± {:.4}   (m in [{}, {}], {} bins, {} runs{})",
+            f.df,
+            f.df_err,
+            f.window.0,
+            f.window.1,
+            f.bins,
+            f.runs,
+            if f.bootstrap { ", bootstrap" } else { "" }
+        );
+    }
     println!(
-        "wrote {}/scaling.csv and {}/exponents.json",
-        dir.display(),
+        "wrote scaling.csv, local_slope.csv, cumulative.csv{}{} and exponents.json in {}",
+        if size_df.is_some() {
+            ", linear_size.csv"
+        } else {
+            ""
+        },
+        if fractal.is_some() {
+            ", fractal.csv"
+        } else {
+            ""
+        },
         dir.display()
     );
     Ok(())

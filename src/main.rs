@@ -9,6 +9,7 @@ mod analyze;
 mod config;
 mod mc_cmd;
 mod output;
+mod particles_cmd;
 mod run;
 mod theory_cmd;
 
@@ -29,6 +30,8 @@ enum Command {
     Run(Box<config::RunArgs>),
     /// Run the Marcus-Lushnikov Monte Carlo of the same kernel (an exact stochastic cross-check).
     Mc(Box<config::RunArgs>),
+    /// Run the paper's 3-D simulation of rod clusters falling, colliding and sticking.
+    Particles(Box<particles_cmd::ParticlesArgs>),
     /// Fit the scaling function, tau, the tail and the growth law of a run directory.
     Analyze(analyze::AnalyzeArgs),
     /// Print the kernel exponents mu, nu, lambda and the self-consistent d_f (paper eqs. 8-11).
@@ -72,6 +75,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Run(args)) => run::run(*args),
         Some(Command::Mc(args)) => mc_cmd::mc(*args),
+        Some(Command::Particles(args)) => particles_cmd::particles(*args),
         Some(Command::Analyze(args)) => analyze::analyze(args),
         Some(Command::Theory(args)) => theory_cmd::theory(args),
         None => run::run(config::RunArgs::default()),

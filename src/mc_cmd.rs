@@ -1,7 +1,7 @@
 //! `smolsed mc`: the Marcus–Lushnikov Monte Carlo of the same kernel.
 
 use crate::config::{CommonConfig, RunArgs};
-use crate::output::{check_out_dir, prepare_run_dir, write_atomic};
+use crate::output::{check_out_dir, prepare_run_dir, write_atomic, write_ensemble_tables};
 use crate::usage;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -122,37 +122,7 @@ pub fn mc(args: RunArgs) -> anyhow::Result<()> {
     }
 
     let dir = prepare_run_dir(cfg.out.as_deref(), cfg.force)?;
-    write_atomic(&dir, "moments.csv", |w| {
-        writeln!(w, "t,m0,m1,m2,s,m0_se,m1_se,m2_se,s_se,t_se")?;
-        for o in &ensemble.outputs {
-            let [m0, m1, m2] = o.moments;
-            writeln!(
-                w,
-                "{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
-                o.t.0, m0.0, m1.0, m2.0, o.s.0, m0.1, m1.1, m2.1, o.s.1, o.t.1
-            )?;
-        }
-        Ok(())
-    })?;
-    write_atomic(&dir, "distribution.csv", |w| {
-        writeln!(w, "t,bin,m_lo,m_hi,m,count,density,count_se")?;
-        for o in &ensemble.outputs {
-            for (b, (bin, &(c, se))) in grid.bins().iter().zip(&o.counts).enumerate() {
-                writeln!(
-                    w,
-                    "{:.12e},{b},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.6e}",
-                    o.t.0,
-                    bin.lo,
-                    bin.hi,
-                    bin.pivot,
-                    c,
-                    c / bin.width(),
-                    se
-                )?;
-            }
-        }
-        Ok(())
-    })?;
+    write_ensemble_tables(&dir, &grid, &ensemble.outputs)?;
     let c = ensemble.counters;
     let meta = json!({
         "program": "smolsed",

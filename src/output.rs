@@ -78,3 +78,44 @@ pub fn write_atomic(
     std::fs::rename(&tmp, &path).with_context(|| format!("cannot write {}", path.display()))?;
     Ok(())
 }
+
+/// `moments.csv` (`t,m0,m1,m2,s` then the standard errors
+/// `m0_se,m1_se,m2_se,s_se,t_se`) and `distribution.csv` (the ODE's columns
+/// then `count_se`) of an ensemble of stochastic runs (MC or particles).
+pub fn write_ensemble_tables(
+    dir: &Path,
+    grid: &smolsed_kernel::MassGrid,
+    outputs: &[smolsed_mc::OutputStats],
+) -> anyhow::Result<()> {
+    write_atomic(dir, "moments.csv", |w| {
+        writeln!(w, "t,m0,m1,m2,s,m0_se,m1_se,m2_se,s_se,t_se")?;
+        for o in outputs {
+            let [m0, m1, m2] = o.moments;
+            writeln!(
+                w,
+                "{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+                o.t.0, m0.0, m1.0, m2.0, o.s.0, m0.1, m1.1, m2.1, o.s.1, o.t.1
+            )?;
+        }
+        Ok(())
+    })?;
+    write_atomic(dir, "distribution.csv", |w| {
+        writeln!(w, "t,bin,m_lo,m_hi,m,count,density,count_se")?;
+        for o in outputs {
+            for (b, (bin, &(c, se))) in grid.bins().iter().zip(&o.counts).enumerate() {
+                writeln!(
+                    w,
+                    "{:.12e},{b},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.6e}",
+                    o.t.0,
+                    bin.lo,
+                    bin.hi,
+                    bin.pivot,
+                    c,
+                    c / bin.width(),
+                    se
+                )?;
+            }
+        }
+        Ok(())
+    })
+}

@@ -75,6 +75,30 @@ fn mean_se(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     (mean, (var / n).sqrt())
 }
 
+/// Mean and standard error over runs of every output that all runs
+/// reached (any engine's runs: times, moments, s and binned counts).
+pub fn summarise(runs: &[Vec<RunOutput>]) -> Vec<OutputStats> {
+    let reached = runs.iter().map(|r| r.len()).min().unwrap_or(0);
+    (0..reached)
+        .map(|k| {
+            let at = |f: &dyn Fn(&RunOutput) -> f64| mean_se(runs.iter().map(move |r| f(&r[k])));
+            let nbins = runs[0][k].counts.len();
+            OutputStats {
+                t: at(&|o| o.t),
+                moments: [
+                    at(&|o| o.moments[0]),
+                    at(&|o| o.moments[1]),
+                    at(&|o| o.moments[2]),
+                ],
+                s: at(&|o| o.moments[2] / o.moments[1]),
+                counts: (0..nbins)
+                    .map(|b| mean_se(runs.iter().map(move |r| r[k].counts[b])))
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
 /// Runs `options.runs` independent systems of `options.particles` clusters
 /// with initial masses drawn as `components` (mass, number fraction) in
 /// parallel; the results do not depend on the number of threads.
@@ -133,24 +157,7 @@ pub fn run_ensemble(
         counters.proposals += r.2.proposals;
         counters.events += r.2.events;
     }
-    let outputs = (0..reached)
-        .map(|k| {
-            let at = |f: &dyn Fn(&RunOutput) -> f64| mean_se(runs.iter().map(move |r| f(&r.0[k])));
-            let nbins = runs[0].0[k].counts.len();
-            OutputStats {
-                t: at(&|o| o.t),
-                moments: [
-                    at(&|o| o.moments[0]),
-                    at(&|o| o.moments[1]),
-                    at(&|o| o.moments[2]),
-                ],
-                s: at(&|o| o.moments[2] / o.moments[1]),
-                counts: (0..nbins)
-                    .map(|b| mean_se(runs.iter().map(move |r| r.0[k].counts[b])))
-                    .collect(),
-            }
-        })
-        .collect();
+    let outputs = summarise(&runs.iter().map(|r| r.0.clone()).collect::<Vec<_>>());
     Ok(Ensemble {
         outputs,
         stop_reason,

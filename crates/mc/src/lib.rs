@@ -23,6 +23,6 @@ mod error;
 mod process;
 
 pub use classes::MassClasses;
-pub use ensemble::{Ensemble, EnsembleOptions, OutputStats, StopReason, run_ensemble};
+pub use ensemble::{Ensemble, EnsembleOptions, OutputStats, StopReason, run_ensemble, summarise};
 pub use error::McError;
 pub use process::{Counters, Process, RunOutput};

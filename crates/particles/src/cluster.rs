@@ -14,11 +14,11 @@ pub struct Rod {
 impl Rod {
     /// Length (= mass).
     pub fn length(&self) -> f64 {
-        self.b.sub(self.a).norm2().sqrt()
+        self.b.minus(self.a).norm2().sqrt()
     }
     /// Midpoint.
     pub fn centre(&self) -> Vec3 {
-        self.a.add(self.b).scale(0.5)
+        self.a.plus(self.b).scale(0.5)
     }
 }
 
@@ -45,21 +45,21 @@ impl Cluster {
         let com = rods
             .iter()
             .fold(Vec3::default(), |acc, r| {
-                acc.add(r.centre().scale(r.length()))
+                acc.plus(r.centre().scale(r.length()))
             })
             .scale(1.0 / mass);
         let rg2 = rods
             .iter()
             .map(|r| {
                 let l = r.length();
-                l * (r.centre().sub(com).norm2() + l * l / 12.0)
+                l * (r.centre().minus(com).norm2() + l * l / 12.0)
             })
             .sum::<f64>()
             / mass;
         let r_enc = rods
             .iter()
             .flat_map(|r| [r.a, r.b])
-            .map(|p| p.sub(com).norm2())
+            .map(|p| p.minus(com).norm2())
             .fold(0.0, f64::max)
             .sqrt();
         Cluster {
@@ -89,7 +89,7 @@ impl Cluster {
     /// The rods rotated by `rotation` about the centre of mass and moved so
     /// that the centre of mass is at `at`.
     pub fn placed(&self, rotation: &Rotation, at: Vec3) -> Vec<Rod> {
-        let place = |p: Vec3| rotation.apply(p.sub(self.com)).add(at);
+        let place = |p: Vec3| rotation.apply(p.minus(self.com)).plus(at);
         self.rods
             .iter()
             .map(|r| Rod {

@@ -65,8 +65,8 @@ pub fn trial(a: &Cluster, b: &Cluster, rng: &mut impl rand::Rng) -> Option<Conta
     let n = rods_a.len();
     let mut rods = rods_a;
     rods.extend(rods_b.into_iter().map(|r| Rod {
-        a: r.a.add(drop),
-        b: r.b.add(drop),
+        a: r.a.plus(drop),
+        b: r.b.plus(drop),
     }));
     Some(Contact {
         rods,

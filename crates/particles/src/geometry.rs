@@ -8,11 +8,11 @@ pub struct Vec3(pub [f64; 3]);
 
 impl Vec3 {
     /// `a + b`.
-    pub fn add(self, o: Vec3) -> Vec3 {
+    pub fn plus(self, o: Vec3) -> Vec3 {
         Vec3(std::array::from_fn(|k| self.0[k] + o.0[k]))
     }
     /// `a − b`.
-    pub fn sub(self, o: Vec3) -> Vec3 {
+    pub fn minus(self, o: Vec3) -> Vec3 {
         Vec3(std::array::from_fn(|k| self.0[k] - o.0[k]))
     }
     /// `c a`.

@@ -8,8 +8,12 @@
 
 mod cluster;
 mod collision;
+mod fenwick;
 mod geometry;
+mod simulation;
 
 pub use cluster::{Cluster, Rod};
 pub use collision::{Contact, trial};
+pub use fenwick::Fenwick;
 pub use geometry::{Rotation, Vec3};
+pub use simulation::{ClusterRecord, Counters, Monomer, ParticleError, Simulation};

@@ -57,12 +57,12 @@ fn a_hit_puts_the_rods_in_contact_without_overlap() {
 /// parameter by golden-section search, the inner minimum being analytic
 /// (the distance is convex in that parameter).
 fn segment_distance(p: &smolsed_particles::Rod, q: &smolsed_particles::Rod) -> f64 {
-    let at = |r: &smolsed_particles::Rod, t: f64| r.a.add(r.b.sub(r.a).scale(t));
+    let at = |r: &smolsed_particles::Rod, t: f64| r.a.plus(r.b.minus(r.a).scale(t));
     let dist = |s: f64| {
         let x = at(p, s);
-        let d = q.b.sub(q.a);
-        let t = (x.sub(q.a).dot(d) / d.norm2()).clamp(0.0, 1.0);
-        x.sub(at(q, t)).norm2().sqrt()
+        let d = q.b.minus(q.a);
+        let t = (x.minus(q.a).dot(d) / d.norm2()).clamp(0.0, 1.0);
+        x.minus(at(q, t)).norm2().sqrt()
     };
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
     let g = 0.5 * (5f64.sqrt() - 1.0);
