@@ -76,3 +76,70 @@ fn segment_distance(p: &smolsed_particles::Rod, q: &smolsed_particles::Rod) -> f
     }
     dist(0.5 * (lo + hi))
 }
+
+/// After a join no other pair of rods has passed through each other: at
+/// every crossing of projected rods, the rod of the falling cluster is still
+/// at or above the rod of the other. And the joined cluster's R_g obeys the
+/// parallel-axis rule for its two parents.
+#[test]
+fn joins_are_first_contacts_and_radii_compose() {
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(21);
+    // two small random clusters of 6 and 9 rods
+    let make = |k: usize, rng: &mut rand_xoshiro::Xoshiro256PlusPlus| {
+        let mut c = Cluster::rod(1.0, &Rotation::random(rng));
+        while c.rods.len() < k {
+            let other = Cluster::rod(2.0, &Rotation::random(rng));
+            if let Some(contact) = trial(&c, &other, rng) {
+                c = Cluster::new(contact.rods);
+            }
+        }
+        c
+    };
+    let (a, b) = (make(6, &mut rng), make(9, &mut rng));
+    let mut joins = 0;
+    for _ in 0..2000 {
+        let Some(contact) = trial(&a, &b, &mut rng) else {
+            continue;
+        };
+        joins += 1;
+        let (ra, rb) = contact.rods.split_at(a.rods.len());
+        for p in ra {
+            for q in rb {
+                if let Some((s, u)) = crossing_xy(p, q) {
+                    let za = p.a.0[2] + s * (p.b.0[2] - p.a.0[2]);
+                    let zb = q.a.0[2] + u * (q.b.0[2] - q.a.0[2]);
+                    assert!(
+                        zb - za >= -1e-9,
+                        "rods pass through each other by {}",
+                        za - zb
+                    );
+                }
+            }
+        }
+        let (ca, cb) = (Cluster::new(ra.to_vec()), Cluster::new(rb.to_vec()));
+        let joined = Cluster::new(contact.rods.clone());
+        let m = ca.mass + cb.mass;
+        let pa = ca.mass * (ca.rg * ca.rg + ca.com.minus(joined.com).norm2());
+        let pb = cb.mass * (cb.rg * cb.rg + cb.com.minus(joined.com).norm2());
+        assert!(((pa + pb) / m - joined.rg * joined.rg).abs() < 1e-9 * joined.rg * joined.rg);
+        assert!(
+            (ca.rg - a.rg).abs() < 1e-9 && (cb.rg - b.rg).abs() < 1e-9,
+            "rigid motion keeps R_g"
+        );
+    }
+    assert!(joins > 100);
+}
+
+fn crossing_xy(p: &smolsed_particles::Rod, q: &smolsed_particles::Rod) -> Option<(f64, f64)> {
+    let (ax, ay) = (p.a.0[0], p.a.0[1]);
+    let (dx, dy) = (p.b.0[0] - ax, p.b.0[1] - ay);
+    let (ex, ey) = (q.b.0[0] - q.a.0[0], q.b.0[1] - q.a.0[1]);
+    let den = dx * ey - dy * ex;
+    if den == 0.0 {
+        return None;
+    }
+    let (fx, fy) = (q.a.0[0] - ax, q.a.0[1] - ay);
+    let s = (fx * ey - fy * ex) / den;
+    let u = (fx * dy - fy * dx) / den;
+    ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u)).then_some((s, u))
+}
