@@ -290,9 +290,29 @@ impl Simulation {
     /// One proposal: advances time, tests a close approach, and joins the
     /// pair on a hit. Returns whether a collision happened.
     pub fn step(&mut self) -> bool {
-        let Some((i, j)) = self.approach() else {
-            return false;
+        match self.approach() {
+            Some((i, j)) => self.try_join(i, j),
+            None => false,
+        }
+    }
+
+    /// The ballistic cluster–cluster limit (all close-approach rates
+    /// equal): a uniformly chosen pair gets one trajectory. Time does not
+    /// advance. Returns whether it joined.
+    pub fn step_uniform(&mut self) -> bool {
+        let n = self.alive.len();
+        let i = self.alive[self.rng.random_range(0..n)];
+        let j = loop {
+            let j = self.alive[self.rng.random_range(0..n)];
+            if j != i {
+                break j;
+            }
         };
+        self.try_join(i, j)
+    }
+
+    /// One trajectory for the pair (i, j); joins them on a hit.
+    fn try_join(&mut self, i: usize, j: usize) -> bool {
         let (a, b) = (
             self.slots[i].as_ref().unwrap(),
             self.slots[j].as_ref().unwrap(),
