@@ -13,6 +13,10 @@ use smolsed_analysis::{
 };
 use std::path::{Path, PathBuf};
 
+/// Projections with a maximum dimension at least this (2.5 × the longest
+/// rod) enter the large-D aspect ratio (paper fig. 6 levels off there).
+const ASPECT_D_MIN: f64 = 5.0;
+
 /// Flags of `smolsed analyze`.
 #[derive(Debug, Clone, Args)]
 pub struct AnalyzeArgs {
@@ -237,6 +241,51 @@ pub fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
     } else {
         None
     };
+    // the projected aspect ratio against maximum dimension (paper fig. 6)
+    let projections_path = dir.join("projections.csv");
+    let aspect = if projections_path.is_file() {
+        let rows = read_columns(&projections_path, &["d_max", "aspect"], &[])?;
+        let mut bins: std::collections::BTreeMap<i32, (f64, f64, f64, usize)> = Default::default();
+        for r in rows.iter().filter(|r| r[0] > 0.0) {
+            let e = bins.entry(r[0].log2().floor() as i32).or_default();
+            e.0 += r[0];
+            e.1 += r[1];
+            e.2 += r[1] * r[1];
+            e.3 += 1;
+        }
+        let table: Vec<(f64, f64, f64, usize)> = bins
+            .values()
+            .map(|&(d, a, a2, n)| {
+                let nf = n as f64;
+                let mean = a / nf;
+                let var = if n > 1 {
+                    (a2 - nf * mean * mean).max(0.0) / (nf - 1.0)
+                } else {
+                    f64::NAN
+                };
+                (d / nf, mean, (var / nf).sqrt(), n)
+            })
+            .collect();
+        write_atomic(dir, "aspect.csv", |w| {
+            writeln!(w, "d,aspect,aspect_se,clusters")?;
+            for (d, a, se, n) in &table {
+                writeln!(w, "{d:.6e},{a:.6e},{se:.6e},{n}")?;
+            }
+            Ok(())
+        })?;
+        // the large-D value: clusters 2.5 times the longest rod or more
+        let large: Vec<f64> = rows
+            .iter()
+            .filter(|r| r[0] >= ASPECT_D_MIN)
+            .map(|r| r[1])
+            .collect();
+        let n = large.len() as f64;
+        let mean = large.iter().sum::<f64>() / n;
+        let se = (large.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt();
+        (n >= 2.0).then_some((mean, se, large.len()))
+    } else {
+        None
+    };
     // d_f for the linear-size distribution: measured, else the kernel's
     let size_df = fractal
         .map(|f| f.df)
@@ -323,6 +372,10 @@ pub fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
         "df_runs": fractal.map(|f| f.runs),
         "df_error_is_bootstrap": fractal.map(|f| f.bootstrap),
         "linear_size_df": size_df,
+        "aspect_ratio": aspect.map(|a| a.0),
+        "aspect_ratio_err": aspect.map(|a| a.1),
+        "aspect_ratio_d_min": aspect.map(|_| ASPECT_D_MIN),
+        "aspect_ratio_clusters": aspect.map(|a| a.2),
     });
     write_atomic(dir, "exponents.json", |w| {
         serde_json::to_writer_pretty(&mut *w, &out)?;
@@ -359,6 +412,11 @@ pub fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
         coll_w.hi,
         curves.len()
     );
+    if let Some((a, se, n)) = aspect {
+        println!(
+            "  aspect ratio  D_w/D = {a:.4} ± {se:.4} over {n} projections with D ≥ {ASPECT_D_MIN}"
+        );
+    }
     if let Some(f) = fractal {
         println!(
             "  fractal dim.  d_f = {:.4} ± {:.4}   (m in [{}, {}], {} bins, {} runs{})",

@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 use smolsed_kernel::{GridSpec, MassGrid};
 use smolsed_mc::{RunOutput, summarise};
-use smolsed_particles::{ClusterRecord, Counters, Monomer, ParticleError, Simulation};
+use smolsed_particles::{
+    ClusterRecord, Counters, Monomer, ParticleError, Simulation, projected_dimensions,
+};
 use std::path::PathBuf;
 
 /// Flags of `smolsed particles` (a TOML `--config` takes the same keys).
@@ -48,8 +50,18 @@ pub struct ParticlesArgs {
     pub config: Option<PathBuf>,
 }
 
+/// One random projection of a cluster present at an output.
+struct Projection {
+    t: f64,
+    cluster: usize,
+    mass: f64,
+    d_max: f64,
+    d_width: f64,
+}
+
 struct RunResult {
     outputs: Vec<RunOutput>,
+    projections: Vec<Projection>,
     records: Vec<ClusterRecord>,
     counters: Counters,
 }
@@ -155,6 +167,7 @@ pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
             let mut sim = Simulation::new(monomer, monomers, alpha, 1.0, rng);
             sim.check_motion()?;
             let mut outputs = Vec::new();
+            let mut projections = Vec::new();
             let mut next = 0;
             let mut steps = 0u64;
             while next < s_values.len() {
@@ -166,6 +179,19 @@ pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
                         }
                         let v = sim.volume();
                         counts.iter_mut().for_each(|c| *c /= v);
+                        // one random projection of every cluster (paper §V)
+                        let rotations: Vec<_> =
+                            (0..sim.clusters()).map(|_| sim.random_rotation()).collect();
+                        for (k, (c, rot)) in sim.live().zip(&rotations).enumerate() {
+                            let (d_max, d_width) = projected_dimensions(c, rot);
+                            projections.push(Projection {
+                                t: sim.t(),
+                                cluster: k,
+                                mass: c.mass,
+                                d_max,
+                                d_width,
+                            });
+                        }
                         outputs.push(RunOutput {
                             t: sim.t(),
                             clusters: sim.clusters(),
@@ -193,6 +219,7 @@ pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
             }
             Ok(RunResult {
                 outputs,
+                projections,
                 records: sim.records().to_vec(),
                 counters: sim.counters(),
             })
@@ -216,6 +243,24 @@ pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
                     w,
                     "{r},{:.9e},{},{},{:.9e},{:.9e},{},{}",
                     c.t, c.mass, c.rods, c.rg, c.r_enc, c.parents.0, c.parents.1
+                )?;
+            }
+        }
+        Ok(())
+    })?;
+    write_atomic(&dir, "projections.csv", |w| {
+        writeln!(w, "run,t,cluster,mass,d_max,d_width,aspect")?;
+        for (r, run) in done.iter().enumerate() {
+            for p in &run.projections {
+                let aspect = if p.d_max > 0.0 {
+                    p.d_width / p.d_max
+                } else {
+                    0.0
+                };
+                writeln!(
+                    w,
+                    "{r},{:.9e},{},{},{:.9e},{:.9e},{:.9e}",
+                    p.t, p.cluster, p.mass, p.d_max, p.d_width, aspect
                 )?;
             }
         }

@@ -25,7 +25,12 @@ fn particle_runs_are_reproducible_and_complete() {
         let o = smolsed_with_threads(tmp.path(), &args(out, seed), Some(threads));
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
-    for f in ["moments.csv", "distribution.csv", "clusters.csv"] {
+    for f in [
+        "moments.csv",
+        "distribution.csv",
+        "clusters.csv",
+        "projections.csv",
+    ] {
         let read = |d: &str| std::fs::read(tmp.path().join(d).join(f)).unwrap();
         assert_eq!(read("a"), read("b"), "{f} differs between 1 and 2 threads");
         assert_ne!(read("a"), read("c"), "{f} is the same for two seeds");
@@ -43,6 +48,9 @@ fn particle_runs_are_reproducible_and_complete() {
     let df = e["df"].as_f64().unwrap();
     assert!(df > 1.8 && df < 3.0, "d_f = {df}");
     assert_eq!(e["df_runs"], 2);
+    let aspect = e["aspect_ratio"].as_f64().unwrap();
+    assert!(aspect > 0.3 && aspect < 1.0, "aspect ratio {aspect}");
+    assert!(tmp.path().join("a/aspect.csv").is_file());
 }
 
 #[test]

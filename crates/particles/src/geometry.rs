@@ -47,6 +47,11 @@ impl Rotation {
         ])
     }
 
+    /// The identity rotation.
+    pub fn identity() -> Self {
+        Rotation([1.0, 0.0, 0.0, 0.0])
+    }
+
     /// `R v`.
     pub fn apply(&self, v: Vec3) -> Vec3 {
         let [w, x, y, z] = self.0;

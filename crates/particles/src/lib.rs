@@ -10,10 +10,12 @@ mod cluster;
 mod collision;
 mod fenwick;
 mod geometry;
+mod projection;
 mod simulation;
 
 pub use cluster::{Cluster, Rod};
 pub use collision::{Contact, trial};
 pub use fenwick::Fenwick;
 pub use geometry::{Rotation, Vec3};
+pub use projection::projected_dimensions;
 pub use simulation::{ClusterRecord, Counters, Monomer, ParticleError, Simulation};

@@ -218,6 +218,11 @@ impl Simulation {
         self.alive.iter().map(|&i| self.slots[i].as_ref().unwrap())
     }
 
+    /// A uniformly random rotation from the run's own stream.
+    pub fn random_rotation(&mut self) -> Rotation {
+        Rotation::random(&mut self.rng)
+    }
+
     /// Volume.
     pub fn volume(&self) -> f64 {
         self.volume
