@@ -14,6 +14,20 @@ pub const DEFAULT_BINS_PER_DECADE: u64 = 20;
 /// Default outputs: the paper's s-values (fig. 2) and s = 1000.
 pub const DEFAULT_S_VALUES: [f64; 5] = [20.0, 50.0, 150.0, 400.0, 1000.0];
 
+/// Reads a TOML config file into `T` (unknown keys are errors when `T`
+/// denies them); both failures are usage errors naming the file.
+pub fn read_config<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> anyhow::Result<T> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| usage(format!("cannot read config file {}: {e}", path.display())))?;
+    toml::from_str(&text).map_err(|e| {
+        usage(format!(
+            "malformed config file {}: {}",
+            path.display(),
+            e.message()
+        ))
+    })
+}
+
 /// Flags of `smolsed run`. Every flag is optional; the TOML file given with
 /// `--config` takes the same keys (kebab-case), and a flag beats the file.
 #[derive(Debug, Clone, Default, Args, Serialize, Deserialize)]
@@ -89,15 +103,7 @@ impl RunArgs {
         let Some(path) = self.config.clone() else {
             return Ok(self);
         };
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| usage(format!("cannot read config file {}: {e}", path.display())))?;
-        let file: RunArgs = toml::from_str(&text).map_err(|e| {
-            usage(format!(
-                "malformed config file {}: {}",
-                path.display(),
-                e.message()
-            ))
-        })?;
+        let file: RunArgs = read_config(&path)?;
         macro_rules! fill {
             ($($f:ident),*) => { $( if self.$f.is_none() { self.$f = file.$f; } )* };
         }

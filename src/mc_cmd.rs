@@ -124,35 +124,35 @@ pub fn mc(args: RunArgs) -> anyhow::Result<()> {
     let dir = prepare_run_dir(cfg.out.as_deref(), cfg.force)?;
     write_ensemble_tables(&dir, &grid, &ensemble.outputs)?;
     let c = ensemble.counters;
-    let meta = json!({
-        "program": "smolsed",
-        "version": env!("CARGO_PKG_VERSION"),
-        "engine": "mc",
-        "command_line": command_line,
-        "parameters": {
-            "kernel": cfg.kernel,
-            "init": cfg.init,
-            "n0": cfg.n0,
-            "grid": cfg.grid,
-            "outputs": cfg.outputs,
-            "particles": particles,
-            "runs": runs,
-            "seed": options.seed,
-            "min_clusters": MIN_CLUSTERS,
-            "volume": particles as f64 / cfg.n0,
-        },
-        "kernel": { "name": cfg.kernel.name(), "lambda": cfg.kernel.homogeneity(), "nu": cfg.kernel.nu() },
-        "counters": {
-            "events": c.events,
-            "proposals": c.proposals,
-            "acceptance_ratio": c.events as f64 / c.proposals.max(1) as f64,
-            "wall_seconds": ensemble.wall_seconds,
-            "events_per_second": c.events as f64 / ensemble.wall_seconds,
-        },
-        "stop_reason": ensemble.stop_reason,
-        "outputs": ensemble.outputs.len(),
-        "message": message,
-    });
+    let meta = crate::output::run_metadata(
+        "mc",
+        &command_line,
+        json!({
+            "parameters": {
+                "kernel": cfg.kernel,
+                "init": cfg.init,
+                "n0": cfg.n0,
+                "grid": cfg.grid,
+                "outputs": cfg.outputs,
+                "particles": particles,
+                "runs": runs,
+                "seed": options.seed,
+                "min_clusters": MIN_CLUSTERS,
+                "volume": particles as f64 / cfg.n0,
+            },
+            "kernel": { "name": cfg.kernel.name(), "lambda": cfg.kernel.homogeneity(), "nu": cfg.kernel.nu() },
+            "counters": {
+                "events": c.events,
+                "proposals": c.proposals,
+                "acceptance_ratio": c.events as f64 / c.proposals.max(1) as f64,
+                "wall_seconds": ensemble.wall_seconds,
+                "events_per_second": c.events as f64 / ensemble.wall_seconds,
+            },
+            "stop_reason": ensemble.stop_reason,
+            "outputs": ensemble.outputs.len(),
+            "message": message,
+        }),
+    );
     write_atomic(&dir, "run.json", |w| {
         serde_json::to_writer_pretty(&mut *w, &meta)?;
         writeln!(w)?;

@@ -119,3 +119,22 @@ pub fn write_ensemble_tables(
         Ok(())
     })
 }
+
+/// `run.json`'s common head — program, version, engine and command line —
+/// merged with an engine's own entries.
+pub fn run_metadata(
+    engine: &str,
+    command_line: &[String],
+    rest: serde_json::Value,
+) -> serde_json::Value {
+    let mut meta = serde_json::json!({
+        "program": "smolsed",
+        "version": env!("CARGO_PKG_VERSION"),
+        "engine": engine,
+        "command_line": command_line,
+    });
+    if let (Some(head), serde_json::Value::Object(body)) = (meta.as_object_mut(), rest) {
+        head.extend(body);
+    }
+    meta
+}

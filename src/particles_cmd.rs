@@ -70,15 +70,7 @@ struct RunResult {
 pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
     let command_line: Vec<String> = std::env::args().collect();
     if let Some(path) = args.config.clone() {
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| usage(format!("cannot read config file {}: {e}", path.display())))?;
-        let file: ParticlesArgs = toml::from_str(&text).map_err(|e| {
-            usage(format!(
-                "malformed config file {}: {}",
-                path.display(),
-                e.message()
-            ))
-        })?;
+        let file: ParticlesArgs = crate::config::read_config(&path)?;
         macro_rules! fill {
             ($($f:ident),*) => { $( if args.$f.is_none() { args.$f = file.$f; } )* };
         }
@@ -273,34 +265,34 @@ pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
         total.collisions += r.counters.collisions;
         total.segment_tests += r.counters.segment_tests;
     }
-    let meta = json!({
-        "program": "smolsed",
-        "version": env!("CARGO_PKG_VERSION"),
-        "engine": "particles",
-        "command_line": command_line,
-        "parameters": {
-            "alpha": alpha,
-            "monomers": monomers,
-            "monomer": monomer,
-            "s_values": s_values,
-            "runs": runs,
-            "seed": seed,
-            "n0": 1.0,
-            "volume": monomers as f64,
-            "grid": spec,
-            "kernel": { "name": "particles", "alpha": alpha },
-        },
-        "counters": {
-            "proposals": total.proposals,
-            "close_approaches": total.approaches,
-            "collisions": total.collisions,
-            "hit_fraction": total.collisions as f64 / total.approaches.max(1) as f64,
-            "segment_tests": total.segment_tests,
-            "wall_seconds": wall,
-            "collisions_per_second": total.collisions as f64 / wall,
-        },
-        "outputs": stats.len(),
-    });
+    let meta = crate::output::run_metadata(
+        "particles",
+        &command_line,
+        json!({
+            "parameters": {
+                "alpha": alpha,
+                "monomers": monomers,
+                "monomer": monomer,
+                "s_values": s_values,
+                "runs": runs,
+                "seed": seed,
+                "n0": 1.0,
+                "volume": monomers as f64,
+                "grid": spec,
+                "kernel": { "name": "particles", "alpha": alpha },
+            },
+            "counters": {
+                "proposals": total.proposals,
+                "close_approaches": total.approaches,
+                "collisions": total.collisions,
+                "hit_fraction": total.collisions as f64 / total.approaches.max(1) as f64,
+                "segment_tests": total.segment_tests,
+                "wall_seconds": wall,
+                "collisions_per_second": total.collisions as f64 / wall,
+            },
+            "outputs": stats.len(),
+        }),
+    );
     write_atomic(&dir, "run.json", |w| {
         serde_json::to_writer_pretty(&mut *w, &meta)?;
         writeln!(w)?;

@@ -64,7 +64,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     write_atomic(&dir, "distribution.csv", |w| {
         write_distribution(w, &solution)
     })?;
-    let meta = run_metadata(&cfg, &solution, &rows, &warnings, &command_line);
+    let meta = ode_metadata(&cfg, &solution, &rows, &warnings, &command_line);
     write_atomic(&dir, "run.json", |w| {
         serde_json::to_writer_pretty(&mut *w, &meta)?;
         writeln!(w)?;
@@ -159,7 +159,7 @@ fn write_distribution(w: &mut dyn Write, sol: &Solution) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn run_metadata(
+fn ode_metadata(
     cfg: &RunConfig,
     sol: &Solution,
     rows: &[MomentRow],
@@ -172,44 +172,44 @@ fn run_metadata(
         .map_or((0.0, 0.0), |u| sol.system.lost(u));
     let mass0 = rows.first().map_or(f64::NAN, |r| r.m[1] + r.lost_mass);
     let grid = sol.system.grid();
-    json!({
-        "program": "smolsed",
-        "version": env!("CARGO_PKG_VERSION"),
-        "engine": "ode",
-        "command_line": command_line,
-        "parameters": cfg,
-        "kernel": {
-            "name": cfg.kernel.name(),
-            "lambda": cfg.kernel.homogeneity(),
-            "nu": cfg.kernel.nu(),
-        },
-        "grid": {
-            "exact_below": grid.spec().exact_below,
-            "bins_per_decade": grid.spec().bins_per_decade,
-            "max_mass": grid.spec().max_mass,
-            "capped": grid.is_capped(),
-            "final_bins": grid.len(),
-            "top": grid.top(),
-            "unknowns": sol.system.dim(),
-            "cell_pairs": sol.system.n_pairs(),
-        },
-        "solver": {
-            "method": cfg.solver.method.name(),
-            "scheme": cfg.scheme,
-            "rtol": cfg.solver.rtol,
-            "atol": cfg.solver.atol,
-            "stats": sol.stats,
-        },
-        "stop_reason": sol.stop_reason,
-        "outputs": rows.len(),
-        "conservation": {
-            "max_relative_mass_drift": sol.max_mass_drift,
-            "mass_past_top": lost_m,
-            "number_past_top": lost_n,
-            "mass_past_top_fraction": if mass0 > 0.0 { lost_m / mass0 } else { 0.0 },
-        },
-        "warnings": warnings,
-    })
+    crate::output::run_metadata(
+        "ode",
+        command_line,
+        json!({
+            "parameters": cfg,
+            "kernel": {
+                "name": cfg.kernel.name(),
+                "lambda": cfg.kernel.homogeneity(),
+                "nu": cfg.kernel.nu(),
+            },
+            "grid": {
+                "exact_below": grid.spec().exact_below,
+                "bins_per_decade": grid.spec().bins_per_decade,
+                "max_mass": grid.spec().max_mass,
+                "capped": grid.is_capped(),
+                "final_bins": grid.len(),
+                "top": grid.top(),
+                "unknowns": sol.system.dim(),
+                "cell_pairs": sol.system.n_pairs(),
+            },
+            "solver": {
+                "method": cfg.solver.method.name(),
+                "scheme": cfg.scheme,
+                "rtol": cfg.solver.rtol,
+                "atol": cfg.solver.atol,
+                "stats": sol.stats,
+            },
+            "stop_reason": sol.stop_reason,
+            "outputs": rows.len(),
+            "conservation": {
+                "max_relative_mass_drift": sol.max_mass_drift,
+                "mass_past_top": lost_m,
+                "number_past_top": lost_n,
+                "mass_past_top_fraction": if mass0 > 0.0 { lost_m / mass0 } else { 0.0 },
+            },
+            "warnings": warnings,
+        }),
+    )
 }
 
 fn print_summary(dir: &std::path::Path, cfg: &RunConfig, sol: &Solution, rows: &[MomentRow]) {
