@@ -11,6 +11,10 @@ use std::sync::Arc;
 
 /// Default initial clusters per run.
 pub const DEFAULT_PARTICLES: usize = 100_000;
+/// Largest ensemble: memory grows with particles × runs in flight.
+pub const MAX_PARTICLES: usize = 100_000_000;
+/// Largest number of runs of an ensemble.
+pub const MAX_RUNS: usize = 10_000;
 /// Default independent runs.
 pub const DEFAULT_RUNS: usize = 8;
 /// Default seed (recorded in run.json).
@@ -36,13 +40,15 @@ pub fn mc(args: RunArgs) -> anyhow::Result<()> {
     let cfg = CommonConfig::resolve(&args)?;
     let particles = args.particles.unwrap_or(DEFAULT_PARTICLES);
     let runs = args.runs.unwrap_or(DEFAULT_RUNS);
-    if particles < 2 {
+    if !(2..=MAX_PARTICLES).contains(&particles) {
         return Err(usage(format!(
-            "--particles must be at least 2, got {particles}"
+            "--particles must be between 2 and {MAX_PARTICLES}, got {particles}"
         )));
     }
-    if runs < 1 {
-        return Err(usage("--runs must be at least 1, got 0"));
+    if !(1..=MAX_RUNS).contains(&runs) {
+        return Err(usage(format!(
+            "--runs must be between 1 and {MAX_RUNS}, got {runs}"
+        )));
     }
     let components: Vec<(u64, f64)> = cfg
         .init

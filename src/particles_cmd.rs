@@ -91,8 +91,11 @@ pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
     }
     let monomers = monomers as usize;
     let runs = args.runs.unwrap_or(1);
-    if runs < 1 {
-        return Err(usage(format!("--runs must be at least 1, got {runs}")));
+    if !(1..=crate::mc_cmd::MAX_RUNS as i64).contains(&runs) {
+        return Err(usage(format!(
+            "--runs must be between 1 and {}, got {runs}",
+            crate::mc_cmd::MAX_RUNS
+        )));
     }
     let runs = runs as usize;
     let monomer = match args.monomer.as_deref().unwrap_or("rods") {

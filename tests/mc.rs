@@ -127,6 +127,8 @@ fn mc_bad_input_gets_one_line_exit_2_and_writes_nothing() {
         (&["--particles", "-5"], "particles"),
         (&["--runs", "0"], "runs"),
         (&["--runs", "-1"], "runs"),
+        (&["--runs", "1000000000"], "runs"),
+        (&["--particles", "10000000000"], "particles"),
         (
             &["--particles", "1000", "--s-values", "2000"],
             "cannot exceed the total mass",
