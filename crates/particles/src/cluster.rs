@@ -89,14 +89,19 @@ impl Cluster {
     /// The rods rotated by `rotation` about the centre of mass and moved so
     /// that the centre of mass is at `at`.
     pub fn placed(&self, rotation: &Rotation, at: Vec3) -> Vec<Rod> {
+        let mut rods = Vec::with_capacity(self.rods.len());
+        self.place_into(rotation, at, &mut rods);
+        rods
+    }
+
+    /// [`Cluster::placed`] into a reused buffer (cleared first).
+    pub fn place_into(&self, rotation: &Rotation, at: Vec3, out: &mut Vec<Rod>) {
         let place = |p: Vec3| rotation.apply(p.minus(self.com)).plus(at);
-        self.rods
-            .iter()
-            .map(|r| Rod {
-                a: place(r.a),
-                b: place(r.b),
-            })
-            .collect()
+        out.clear();
+        out.extend(self.rods.iter().map(|r| Rod {
+            a: place(r.a),
+            b: place(r.b),
+        }));
     }
 }
 

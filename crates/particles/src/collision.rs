@@ -1,4 +1,12 @@
-//! One close-approach trajectory between two clusters (paper §III).
+//! One close-approach trajectory between two clusters (paper §III), and the
+//! search for its first contact.
+//!
+//! The search is exact but not exhaustive: both clusters are projected on
+//! the plane perpendicular to the relative velocity, only rods whose
+//! projected boxes meet the overlap of the two clusters' boxes are kept, one
+//! side's candidates are binned in a flat 2-D grid, and each rod of the other
+//! side is tested only against the rods sharing a cell with its box. The
+//! exhaustive all-pairs search stays as the reference it is tested against.
 
 use crate::{Cluster, Rod, Rotation, Vec3};
 use rand::RngExt;
@@ -12,6 +20,11 @@ pub struct Contact {
     /// Index in `rods` of the touching rod of `a` and of `b`.
     pub touching: (usize, usize),
 }
+
+/// The first contact of a falling rod set on a fixed one: the vertical gap
+/// `b` must close and the indices of the touching rods of `a` and `b`.
+/// Among equal gaps the smallest `(i, j)` wins, so every search agrees.
+pub type FirstContact = (f64, usize, usize);
 
 /// Where the xy projections of two segments cross: the parameters along
 /// each (`None` if they do not cross).
@@ -30,12 +43,218 @@ fn crossing(p: &Rod, q: &Rod) -> Option<(f64, f64)> {
     ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u)).then_some((s, u))
 }
 
+/// The vertical gap from rod `p` (of `a`) up to rod `q` (of `b`) where their
+/// projections cross.
+fn gap(p: &Rod, q: &Rod) -> Option<f64> {
+    let (s, u) = crossing(p, q)?;
+    let za = p.a.0[2] + s * (p.b.0[2] - p.a.0[2]);
+    let zb = q.a.0[2] + u * (q.b.0[2] - q.a.0[2]);
+    Some(zb - za)
+}
+
+fn better(best: Option<FirstContact>, candidate: FirstContact) -> bool {
+    best.is_none_or(|b| {
+        candidate.0 < b.0 || (candidate.0 == b.0 && (candidate.1, candidate.2) < (b.1, b.2))
+    })
+}
+
+/// The reference search: every rod of `a` against every rod of `b`
+/// (O(n_a n_b) crossing tests).
+pub fn first_contact_exhaustive(a: &[Rod], b: &[Rod]) -> Option<FirstContact> {
+    let mut best = None;
+    for (i, p) in a.iter().enumerate() {
+        for (j, q) in b.iter().enumerate() {
+            if let Some(g) = gap(p, q)
+                && better(best, (g, i, j))
+            {
+                best = Some((g, i, j));
+            }
+        }
+    }
+    best
+}
+
+/// An axis-aligned box in the projection plane.
+#[derive(Debug, Clone, Copy)]
+struct Box2 {
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+impl Box2 {
+    const EMPTY: Box2 = Box2 {
+        lo: [f64::INFINITY; 2],
+        hi: [f64::NEG_INFINITY; 2],
+    };
+
+    fn of(r: &Rod) -> Box2 {
+        let mut b = Box2::EMPTY;
+        b.add(r);
+        b
+    }
+
+    fn add(&mut self, r: &Rod) {
+        for k in 0..2 {
+            self.lo[k] = self.lo[k].min(r.a.0[k]).min(r.b.0[k]);
+            self.hi[k] = self.hi[k].max(r.a.0[k]).max(r.b.0[k]);
+        }
+    }
+
+    fn meets(&self, o: &Box2) -> bool {
+        (0..2).all(|k| self.lo[k] <= o.hi[k] && o.lo[k] <= self.hi[k])
+    }
+
+    fn intersection(&self, o: &Box2) -> Box2 {
+        Box2 {
+            lo: [self.lo[0].max(o.lo[0]), self.lo[1].max(o.lo[1])],
+            hi: [self.hi[0].min(o.hi[0]), self.hi[1].min(o.hi[1])],
+        }
+    }
+}
+
+/// Reusable buffers of the grid search, so that a trial allocates nothing
+/// but the joined cluster.
+#[derive(Debug, Clone, Default)]
+pub struct Workspace {
+    rods_a: Vec<Rod>,
+    rods_b: Vec<Rod>,
+    cand_a: Vec<u32>,
+    cand_b: Vec<u32>,
+    cell_start: Vec<u32>,
+    cell_items: Vec<u32>,
+    stamp: Vec<u32>,
+    /// Crossing tests done so far (for the cost counters).
+    pub tests: u64,
+}
+
+/// The largest grid side, in cells.
+const MAX_CELLS_PER_SIDE: usize = 512;
+
+/// The grid search: the same answer as [`first_contact_exhaustive`], with
+/// crossing tests only between rods whose projected boxes share a grid cell
+/// inside the overlap of the two clusters' projected boxes.
+pub fn first_contact(a: &[Rod], b: &[Rod], ws: &mut Workspace) -> Option<FirstContact> {
+    let (mut box_a, mut box_b) = (Box2::EMPTY, Box2::EMPTY);
+    a.iter().for_each(|r| box_a.add(r));
+    b.iter().for_each(|r| box_b.add(r));
+    if !box_a.meets(&box_b) {
+        return None;
+    }
+    let overlap = box_a.intersection(&box_b);
+    let cull = |rods: &[Rod], out: &mut Vec<u32>| {
+        out.clear();
+        out.extend((0..rods.len() as u32).filter(|&i| Box2::of(&rods[i as usize]).meets(&overlap)));
+    };
+    cull(a, &mut ws.cand_a);
+    cull(b, &mut ws.cand_b);
+    if ws.cand_a.is_empty() || ws.cand_b.is_empty() {
+        return None;
+    }
+    // bin the larger candidate set; the other side queries the grid
+    let a_binned = ws.cand_a.len() >= ws.cand_b.len();
+    let (binned, queries) = if a_binned {
+        (&ws.cand_a, &ws.cand_b)
+    } else {
+        (&ws.cand_b, &ws.cand_a)
+    };
+    let (grid_rods, query_rods) = if a_binned { (a, b) } else { (b, a) };
+    let size = [overlap.hi[0] - overlap.lo[0], overlap.hi[1] - overlap.lo[1]];
+    let cell = (size[0] * size[1] / binned.len() as f64).sqrt();
+    let sides = size.map(|w| {
+        if cell > 0.0 && w > 0.0 {
+            ((w / cell).ceil() as usize).clamp(1, MAX_CELLS_PER_SIDE)
+        } else {
+            1
+        }
+    });
+    let index = |x: f64, k: usize| -> usize {
+        if size[k] > 0.0 {
+            let f = (x - overlap.lo[k]) / size[k] * sides[k] as f64;
+            (f.max(0.0) as usize).min(sides[k] - 1)
+        } else {
+            0
+        }
+    };
+    let range = |r: &Rod| {
+        let bx = Box2::of(r);
+        (
+            index(bx.lo[0], 0)..=index(bx.hi[0], 0),
+            index(bx.lo[1], 1)..=index(bx.hi[1], 1),
+        )
+    };
+    let cells = sides[0] * sides[1];
+    ws.cell_start.clear();
+    ws.cell_start.resize(cells + 1, 0);
+    for &g in binned {
+        let (xs, ys) = range(&grid_rods[g as usize]);
+        for y in ys {
+            for x in xs.clone() {
+                ws.cell_start[y * sides[0] + x + 1] += 1;
+            }
+        }
+    }
+    for c in 0..cells {
+        ws.cell_start[c + 1] += ws.cell_start[c];
+    }
+    ws.cell_items.clear();
+    ws.cell_items.resize(ws.cell_start[cells] as usize, 0);
+    let mut fill = ws.cell_start.clone();
+    for &g in binned {
+        let (xs, ys) = range(&grid_rods[g as usize]);
+        for y in ys {
+            for x in xs.clone() {
+                let c = y * sides[0] + x;
+                ws.cell_items[fill[c] as usize] = g;
+                fill[c] += 1;
+            }
+        }
+    }
+    ws.stamp.clear();
+    ws.stamp.resize(grid_rods.len(), u32::MAX);
+    let mut best = None;
+    let mut tests = 0u64;
+    for &q in queries {
+        let (xs, ys) = range(&query_rods[q as usize]);
+        for y in ys {
+            for x in xs.clone() {
+                let c = y * sides[0] + x;
+                for &g in &ws.cell_items[ws.cell_start[c] as usize..ws.cell_start[c + 1] as usize] {
+                    if ws.stamp[g as usize] == q {
+                        continue;
+                    }
+                    ws.stamp[g as usize] = q;
+                    tests += 1;
+                    let (i, j) = if a_binned { (g, q) } else { (q, g) };
+                    let (i, j) = (i as usize, j as usize);
+                    if let Some(d) = gap(&a[i], &b[j])
+                        && better(best, (d, i, j))
+                    {
+                        best = Some((d, i, j));
+                    }
+                }
+            }
+        }
+    }
+    ws.tests += tests;
+    best
+}
+
 /// One trajectory: both clusters get uniformly random orientations, `b`
 /// starts far above `a` (falling along −z relative to it) with its centre
 /// offset uniformly in the disc of radius `r_a + r_b`. They collide iff a
 /// projected rod of one crosses a projected rod of the other; the contact
 /// is the crossing `b` reaches first (the smallest vertical gap).
 pub fn trial(a: &Cluster, b: &Cluster, rng: &mut impl rand::Rng) -> Option<Contact> {
+    trial_in(a, b, rng, &mut Workspace::default())
+}
+
+/// [`trial`] with reusable buffers.
+pub fn trial_in(
+    a: &Cluster,
+    b: &Cluster,
+    rng: &mut impl rand::Rng,
+    ws: &mut Workspace,
+) -> Option<Contact> {
     let ra = Rotation::random(rng);
     let rb = Rotation::random(rng);
     let radius = a.r_enc + b.r_enc;
@@ -43,33 +262,31 @@ pub fn trial(a: &Cluster, b: &Cluster, rng: &mut impl rand::Rng) -> Option<Conta
         radius * rng.random::<f64>().sqrt(),
         std::f64::consts::TAU * rng.random::<f64>(),
     );
-    let rods_a = a.placed(&ra, Vec3([0.0; 3]));
     // far above: every rod of b is higher than every rod of a
     let lift = 2.0 * radius + 1.0;
-    let rods_b = b.placed(&rb, Vec3([rho * phi.cos(), rho * phi.sin(), lift]));
-    let mut best: Option<(f64, usize, usize)> = None;
-    for (i, p) in rods_a.iter().enumerate() {
-        for (j, q) in rods_b.iter().enumerate() {
-            if let Some((s, u)) = crossing(p, q) {
-                let za = p.a.0[2] + s * (p.b.0[2] - p.a.0[2]);
-                let zb = q.a.0[2] + u * (q.b.0[2] - q.a.0[2]);
-                let gap = zb - za;
-                if best.is_none_or(|(g, _, _)| gap < g) {
-                    best = Some((gap, i, j));
-                }
-            }
+    let mut rods_a = std::mem::take(&mut ws.rods_a);
+    let mut rods_b = std::mem::take(&mut ws.rods_b);
+    a.place_into(&ra, Vec3([0.0; 3]), &mut rods_a);
+    b.place_into(
+        &rb,
+        Vec3([rho * phi.cos(), rho * phi.sin(), lift]),
+        &mut rods_b,
+    );
+    let found = first_contact(&rods_a, &rods_b, ws);
+    let contact = found.map(|(gap, i, j)| {
+        let drop = Vec3([0.0, 0.0, -gap]);
+        let mut rods = Vec::with_capacity(rods_a.len() + rods_b.len());
+        rods.extend_from_slice(&rods_a);
+        rods.extend(rods_b.iter().map(|r| Rod {
+            a: r.a.plus(drop),
+            b: r.b.plus(drop),
+        }));
+        Contact {
+            rods,
+            touching: (i, rods_a.len() + j),
         }
-    }
-    let (gap, i, j) = best?;
-    let drop = Vec3([0.0, 0.0, -gap]);
-    let n = rods_a.len();
-    let mut rods = rods_a;
-    rods.extend(rods_b.into_iter().map(|r| Rod {
-        a: r.a.plus(drop),
-        b: r.b.plus(drop),
-    }));
-    Some(Contact {
-        rods,
-        touching: (i, n + j),
-    })
+    });
+    ws.rods_a = rods_a;
+    ws.rods_b = rods_b;
+    contact
 }

@@ -4,7 +4,7 @@
 //! per approach, rigid sticking on a hit.
 
 use crate::fenwick::Fenwick;
-use crate::{Cluster, Rod, Rotation, Vec3, trial};
+use crate::{Cluster, Rod, Rotation, Vec3, Workspace, trial_in};
 use rand::RngExt;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
@@ -104,6 +104,7 @@ pub struct Simulation {
     rng: Xoshiro256PlusPlus,
     counters: Counters,
     records: Vec<ClusterRecord>,
+    workspace: Workspace,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -159,6 +160,7 @@ impl Simulation {
             rng,
             counters: Counters::default(),
             records: Vec::new(),
+            workspace: Workspace::default(),
         };
         for (i, c) in clusters.into_iter().enumerate() {
             s.slots.push(None);
@@ -280,15 +282,11 @@ impl Simulation {
         self.t -= (1.0 - u).ln() / rate;
         self.counters.proposals += 1;
         let (i, j) = pair?;
-        let (a, b) = (
-            self.slots[i].as_ref().unwrap(),
-            self.slots[j].as_ref().unwrap(),
-        );
-        let majorant = 2.0
-            * std::f64::consts::PI
-            * (a.r_enc * a.r_enc + b.r_enc * b.r_enc)
-            * (a.fall_speed(self.alpha) + b.fall_speed(self.alpha));
-        let gamma = self.gamma(a, b);
+        // the cached r² and v of the trees: no pow, no pointer chase
+        let (ri2, rj2, vi, vj) = (self.r2.get(i), self.r2.get(j), self.v.get(i), self.v.get(j));
+        let majorant = 2.0 * (ri2 + rj2) * (vi + vj);
+        let r = ri2.sqrt() + rj2.sqrt();
+        let gamma = r * r * (vi - vj).abs();
         (self.rng.random::<f64>() * majorant < gamma).then_some((i, j))
     }
 
@@ -323,8 +321,10 @@ impl Simulation {
             self.slots[j].as_ref().unwrap(),
         );
         self.counters.approaches += 1;
-        self.counters.segment_tests += (a.rods.len() * b.rods.len()) as u64;
-        let Some(contact) = trial(a, b, &mut self.rng) else {
+        self.workspace.tests = 0;
+        let found = trial_in(a, b, &mut self.rng, &mut self.workspace);
+        self.counters.segment_tests += self.workspace.tests;
+        let Some(contact) = found else {
             return false;
         };
         let (ma, mb) = (a.mass, b.mass);

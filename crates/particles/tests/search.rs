@@ -1,0 +1,90 @@
+//! The grid search for the first contact returns exactly what the
+//! exhaustive all-pairs search returns, for clusters of a few to a few
+//! hundred rods, and tests far fewer pairs on large clusters.
+
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use smolsed_particles::{
+    Cluster, Monomer, Rotation, Simulation, Vec3, Workspace, first_contact,
+    first_contact_exhaustive,
+};
+
+/// Clusters of a 4000-rod system aggregated to s ≈ 150.
+fn clusters() -> Vec<Cluster> {
+    let rng = Xoshiro256PlusPlus::seed_from_u64(8);
+    let mut sim = Simulation::new(Monomer::Rods, 4000, 0.55, 1.0, rng);
+    while sim.s() < 150.0 {
+        sim.step();
+    }
+    sim.live().cloned().collect()
+}
+
+#[test]
+fn grid_search_agrees_with_the_exhaustive_search() {
+    let clusters = clusters();
+    let large: Vec<&Cluster> = clusters.iter().filter(|c| c.rods.len() >= 30).collect();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
+    let mut ws = Workspace::default();
+    let (mut hits, mut exhaustive_tests, mut big) = (0, 0u64, 0);
+    for _ in 0..3000 {
+        let a = large[rng.random_range(0..large.len())];
+        let b = if rng.random::<f64>() < 0.5 {
+            &clusters[rng.random_range(0..clusters.len())]
+        } else {
+            large[rng.random_range(0..large.len())]
+        };
+        let radius = a.r_enc + b.r_enc;
+        let (rho, phi) = (
+            radius * rng.random::<f64>().sqrt(),
+            std::f64::consts::TAU * rng.random::<f64>(),
+        );
+        let ra = a.placed(&Rotation::random(&mut rng), Vec3::default());
+        let rb = b.placed(
+            &Rotation::random(&mut rng),
+            Vec3([rho * phi.cos(), rho * phi.sin(), 3.0 * radius]),
+        );
+        let want = first_contact_exhaustive(&ra, &rb);
+        let got = first_contact(&ra, &rb, &mut ws);
+        assert_eq!(got, want, "sizes {} and {}", ra.len(), rb.len());
+        hits += usize::from(want.is_some());
+        exhaustive_tests += (ra.len() * rb.len()) as u64;
+        big += usize::from(ra.len().min(rb.len()) >= 30);
+    }
+    assert!(hits > 300 && big > 100, "{hits} hits, {big} large pairs");
+    assert!(
+        ws.tests * 10 < exhaustive_tests,
+        "grid tested {} pairs, exhaustive {exhaustive_tests}",
+        ws.tests
+    );
+}
+
+#[test]
+fn degenerate_projections_are_searched_exactly() {
+    // rods along the fall direction project to points; parallel rods in a
+    // line project onto one segment: neither may panic or disagree
+    let vertical = |x: f64, y: f64, z: f64| smolsed_particles::Rod {
+        a: Vec3([x, y, z]),
+        b: Vec3([x, y, z + 1.0]),
+    };
+    let flat = |x: f64, z: f64| smolsed_particles::Rod {
+        a: Vec3([x, 0.0, z]),
+        b: Vec3([x + 1.0, 0.0, z]),
+    };
+    let mut ws = Workspace::default();
+    for (a, b) in [
+        (vec![vertical(0.0, 0.0, 0.0)], vec![vertical(0.0, 0.0, 5.0)]),
+        (vec![flat(0.0, 0.0), flat(0.5, 0.1)], vec![flat(0.2, 4.0)]),
+        (
+            vec![flat(0.0, 0.0)],
+            vec![smolsed_particles::Rod {
+                a: Vec3([0.5, -1.0, 3.0]),
+                b: Vec3([0.5, 1.0, 3.0]),
+            }],
+        ),
+    ] {
+        assert_eq!(
+            first_contact(&a, &b, &mut ws),
+            first_contact_exhaustive(&a, &b)
+        );
+    }
+}
