@@ -7,6 +7,7 @@
 
 mod analyze;
 mod config;
+mod images;
 mod mc_cmd;
 mod output;
 mod particles_cmd;
@@ -51,6 +52,19 @@ impl std::fmt::Display for UsageError {
 
 impl std::error::Error for UsageError {}
 
+/// A long run stopped on request (SIGINT, SIGTERM or its time limit) after
+/// writing a checkpoint (exit code 130).
+#[derive(Debug)]
+pub struct Interrupted(pub String);
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
 /// Shorthand for a usage error.
 pub fn usage(msg: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(UsageError(msg.into()))
@@ -84,6 +98,10 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             let msg = format!("{e:#}").replace('\n', " ");
+            if e.downcast_ref::<Interrupted>().is_some() {
+                eprintln!("interrupted: {msg}");
+                return ExitCode::from(130);
+            }
             eprintln!("error: {msg}");
             if e.downcast_ref::<UsageError>().is_some() {
                 ExitCode::from(2)

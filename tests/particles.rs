@@ -1,7 +1,7 @@
 //! `smolsed particles`: files, reproducibility, bad input.
 
 mod common;
-use common::{assert_refused, smolsed_with_threads};
+use common::{assert_refused, smolsed, smolsed_with_threads};
 
 #[test]
 fn particle_runs_are_reproducible_and_complete() {
@@ -70,6 +70,135 @@ fn particles_bad_input_gets_one_line_exit_2() {
             (&["--monomers", "1000", "--s-values", "400"], "too few"),
             (&["--s-values", "1"], "below the initial s"),
             (&["--s-values", "50,20"], "increasing"),
+            (&["--checkpoint-every", "-1"], "checkpoint-every"),
+            (&["--time-limit", "nan"], "time-limit"),
         ],
     );
+}
+
+/// The data files of a finished particle run.
+const DATA: [&str; 5] = [
+    "moments.csv",
+    "distribution.csv",
+    "clusters.csv",
+    "projections.csv",
+    "samples.csv",
+];
+
+fn assert_same_results(a: &std::path::Path, b: &std::path::Path) {
+    for f in DATA {
+        let read = |d: &std::path::Path| std::fs::read(d.join(f)).unwrap();
+        assert!(read(a) == read(b), "{f} differs after a resume");
+    }
+    let images = |d: &std::path::Path| {
+        let mut v: Vec<_> = std::fs::read_dir(d.join("images"))
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                (e.file_name(), std::fs::read(e.path()).unwrap())
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let ia = images(a);
+    assert!(!ia.is_empty(), "no sample images");
+    assert!(ia == images(b), "sample images differ after a resume");
+}
+
+const RESUMABLE: [&str; 6] = ["particles", "--monomers", "60000", "--runs", "2", "--seed"];
+
+#[test]
+fn a_run_stopped_by_its_time_limit_resumes_to_the_same_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut straight = RESUMABLE.to_vec();
+    straight.extend(["5", "--out", "straight"]);
+    let o = smolsed_with_threads(tmp.path(), &straight, Some("2"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!tmp.path().join("straight/checkpoint").exists());
+
+    let mut stopped = RESUMABLE.to_vec();
+    stopped.extend(["5", "--out", "stopped", "--time-limit", "0.3"]);
+    let o = smolsed_with_threads(tmp.path(), &stopped, Some("2"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("--resume"), "{err}");
+    assert!(tmp.path().join("stopped/checkpoint/run-1.bin").is_file());
+    assert!(!tmp.path().join("stopped/moments.csv").exists());
+    // resumed on one thread, with checkpoints on the way
+    let o = smolsed_with_threads(
+        tmp.path(),
+        &[
+            "particles",
+            "--resume",
+            "stopped",
+            "--checkpoint-every",
+            "0.2",
+        ],
+        Some("1"),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!tmp.path().join("stopped/checkpoint").exists());
+    assert_same_results(&tmp.path().join("straight"), &tmp.path().join("stopped"));
+}
+
+#[cfg(unix)]
+#[test]
+fn sigterm_writes_a_checkpoint_and_the_resumed_run_matches() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut straight = RESUMABLE.to_vec();
+    straight.extend(["6", "--out", "straight"]);
+    assert!(smolsed(tmp.path(), &straight).status.success());
+
+    let mut signalled = RESUMABLE.to_vec();
+    signalled.extend(["6", "--out", "signalled"]);
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_smolsed"))
+        .args(&signalled)
+        .current_dir(tmp.path())
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // wait until the run is under way (its checkpoint directory exists)
+    let plan = tmp.path().join("signalled/checkpoint/plan.json");
+    while !plan.exists() {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let kill = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    let o = smolsed(tmp.path(), &["particles", "--resume", "signalled"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_same_results(&tmp.path().join("straight"), &tmp.path().join("signalled"));
+}
+
+#[test]
+fn resume_refuses_what_it_cannot_continue() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::create_dir(tmp.path().join("empty")).unwrap();
+    std::fs::create_dir_all(tmp.path().join("bad/checkpoint")).unwrap();
+    std::fs::write(tmp.path().join("bad/checkpoint/plan.json"), "{ not json").unwrap();
+    for (args, needle) in [
+        (vec!["--resume", "missing"], "no checkpoint"),
+        (vec!["--resume", "empty"], "no checkpoint"),
+        (vec!["--resume", "bad"], "damaged"),
+        (
+            vec!["--resume", "empty", "--alpha", "0.6"],
+            "--alpha cannot be given",
+        ),
+    ] {
+        let mut full = vec!["particles"];
+        full.extend(args.iter().copied());
+        let o = smolsed(tmp.path(), &full);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
 }

@@ -17,7 +17,7 @@ pub struct Counters {
 }
 
 /// The state of one run at one output.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunOutput {
     /// Time.
     pub t: f64,

@@ -3,7 +3,7 @@
 use crate::{Rotation, Vec3};
 
 /// A rod of zero thickness from `a` to `b`; its mass is its length.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rod {
     /// One end.
     pub a: Vec3,
@@ -24,7 +24,7 @@ impl Rod {
 
 /// A rigid cluster: rods, mass (total length), centre of mass, radius of
 /// gyration and enclosing radius (paper §III and the particle issue).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Cluster {
     /// The rods, in the cluster's own frame.
     pub rods: Vec<Rod>,

@@ -2,7 +2,7 @@
 //! and sampling an index ∝ weight in O(log n).
 
 /// Weights `w_0 … w_{n−1}` with prefix sums.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Fenwick {
     tree: Vec<f64>,
     weights: Vec<f64>,

@@ -3,7 +3,7 @@
 use rand::RngExt;
 
 /// A 3-vector.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Vec3(pub [f64; 3]);
 
 impl Vec3 {

@@ -39,7 +39,7 @@ impl Monomer {
 }
 
 /// A cluster formed by a collision.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ClusterRecord {
     /// Time of the collision.
     pub t: f64,
@@ -56,7 +56,7 @@ pub struct ClusterRecord {
 }
 
 /// Work counters.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Counters {
     /// Pairs proposed from the majorant.
     pub proposals: u64,
@@ -88,7 +88,10 @@ impl std::fmt::Display for ParticleError {
 
 impl std::error::Error for ParticleError {}
 
-/// One system of clusters in a volume V = N0/n0.
+/// One system of clusters in a volume V = N0/n0. Serialises whole — the
+/// random stream and the trees' rounding history included — so that a
+/// restored system continues bit for bit.
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct Simulation {
     alpha: f64,
     volume: f64,
@@ -104,6 +107,7 @@ pub struct Simulation {
     rng: Xoshiro256PlusPlus,
     counters: Counters,
     records: Vec<ClusterRecord>,
+    #[serde(skip)]
     workspace: Workspace,
 }
 
@@ -131,7 +135,10 @@ impl Simulation {
                 let length = if k % 2 == 0 { 1.0 } else { 2.0 };
                 let c = monomer.cluster(length);
                 let rot = Rotation::random(&mut rng);
-                Cluster::new(c.placed(&rot, Vec3::default()))
+                let mut placed = Cluster::new(c.placed(&rot, Vec3::default()));
+                // the nominal mass, not the rotated rods' rounded lengths
+                placed.mass = c.mass;
+                placed
             })
             .collect();
         Self::from_clusters(clusters, alpha, monomers as f64 / n0, rng)
@@ -328,7 +335,9 @@ impl Simulation {
             return false;
         };
         let (ma, mb) = (a.mass, b.mass);
-        let joined = Cluster::new(contact.rods);
+        let mut joined = Cluster::new(contact.rods);
+        // masses stay exact sums of the monomers' (integer) masses
+        joined.mass = ma + mb;
         self.records.push(ClusterRecord {
             t: self.t,
             mass: joined.mass,
