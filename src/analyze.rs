@@ -36,6 +36,14 @@ pub struct AnalyzeArgs {
     pub df_window: Option<String>,
 }
 
+/// Checks `lo:hi` windows before a long job passes them on.
+pub fn parse_windows(tau: Option<&str>, df: Option<&str>) -> anyhow::Result<()> {
+    let any = Window { lo: 1.0, hi: 2.0 };
+    parse_window(tau, any, "tau-window")?;
+    parse_window(df, any, "df-window")?;
+    Ok(())
+}
+
 fn parse_window(text: Option<&str>, default: Window, name: &str) -> anyhow::Result<Window> {
     let Some(text) = text else { return Ok(default) };
     let bad = || {

@@ -12,6 +12,7 @@ mod mc_cmd;
 mod output;
 mod particles_cmd;
 mod run;
+mod scan_cmd;
 mod theory_cmd;
 
 use clap::{Parser, Subcommand};
@@ -35,6 +36,10 @@ enum Command {
     Particles(Box<particles_cmd::ParticlesArgs>),
     /// Fit the scaling function, tau, the tail and the growth law of a run directory.
     Analyze(analyze::AnalyzeArgs),
+    /// Run one engine over a grid of alpha (and d_f, bins per decade) and summarise every point.
+    Scan(scan_cmd::ScanArgs),
+    /// Assemble the shards of a scan (from --shard i/n) into one scan directory.
+    Merge(scan_cmd::MergeArgs),
     /// Print the kernel exponents mu, nu, lambda and the self-consistent d_f (paper eqs. 8-11).
     Theory(theory_cmd::TheoryArgs),
 }
@@ -92,6 +97,8 @@ fn main() -> ExitCode {
         Some(Command::Particles(args)) => particles_cmd::particles(*args),
         Some(Command::Analyze(args)) => analyze::analyze(args),
         Some(Command::Theory(args)) => theory_cmd::theory(args),
+        Some(Command::Scan(args)) => scan_cmd::scan(args),
+        Some(Command::Merge(args)) => scan_cmd::merge(args),
         None => run::run(config::RunArgs::default()),
     };
     match result {

@@ -74,7 +74,7 @@ pub struct ParticlesArgs {
 
 /// What an ensemble computes: everything that determines its results.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct Plan {
+pub struct Plan {
     version: String,
     alpha: f64,
     monomers: usize,
@@ -270,7 +270,7 @@ impl RunState {
 }
 
 /// Validates the flags into a plan.
-fn plan_from(args: &ParticlesArgs) -> anyhow::Result<Plan> {
+pub fn plan_from(args: &ParticlesArgs) -> anyhow::Result<Plan> {
     let alpha = args.alpha.unwrap_or(0.55);
     if !(alpha.is_finite() && alpha > 0.0 && alpha <= 1.0) {
         return Err(usage(format!(

@@ -1,0 +1,133 @@
+//! `smolsed scan` and `smolsed merge`: a scan split into three shards and
+//! merged equals the scan run whole; a scan run again skips finished points
+//! and redoes half-written ones; bad input is refused.
+
+mod common;
+use common::smolsed;
+use std::path::Path;
+
+const SCAN: [&str; 7] = [
+    "scan",
+    "--engine",
+    "mc",
+    "--alpha",
+    "0.55:0.65:0.05,0.8",
+    "--particles",
+    "20000",
+];
+
+fn scan_into(dir: &Path, out: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = SCAN.to_vec();
+    args.extend(["--runs", "2", "--seed", "4", "--out", out]);
+    args.extend_from_slice(extra);
+    smolsed(dir, &args)
+}
+
+/// summary.csv without the wall-time column.
+fn summary(dir: &Path) -> Vec<String> {
+    std::fs::read_to_string(dir.join("summary.csv"))
+        .unwrap()
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect()
+}
+
+#[test]
+fn three_shards_merged_equal_the_whole_scan() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = scan_into(tmp.path(), "whole", &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let whole = summary(&tmp.path().join("whole"));
+    assert_eq!(whole.len(), 5, "{whole:?}");
+    assert!(
+        whole[1].starts_with("alpha-0.550,0.55,2.222"),
+        "{}",
+        whole[1]
+    );
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        let o = scan_into(tmp.path(), &format!("shard{i}"), &["--shard", &shard]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    // an incomplete set of shards is refused
+    let o = smolsed(tmp.path(), &["merge", "shard0", "shard2", "--out", "bad"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!tmp.path().join("bad").exists());
+    let o = smolsed(
+        tmp.path(),
+        &["merge", "shard2", "shard0", "shard1", "--out", "merged"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(summary(&tmp.path().join("merged")), whole);
+    for point in ["alpha-0.550", "alpha-0.800"] {
+        for f in ["moments.csv", "distribution.csv", "exponents.json"] {
+            let read = |d: &str| std::fs::read(tmp.path().join(d).join(point).join(f)).unwrap();
+            assert!(read("whole") == read("merged"), "{point}/{f} differs");
+        }
+    }
+    // shards of another scan are refused
+    let mut other = SCAN.to_vec();
+    other.extend(["--runs", "3", "--out", "other", "--shard", "0/3"]);
+    assert!(smolsed(tmp.path(), &other).status.success());
+    let o = smolsed(
+        tmp.path(),
+        &["merge", "other", "shard1", "shard2", "--out", "mixed"],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("different scan"), "{err}");
+}
+
+#[test]
+fn a_scan_run_again_skips_done_points_and_redoes_half_written_ones() {
+    let tmp = tempfile::tempdir().unwrap();
+    assert!(scan_into(tmp.path(), "s", &[]).status.success());
+    let before = summary(&tmp.path().join("s"));
+    let done = tmp.path().join("s/alpha-0.600/point.json");
+    let stamp = std::fs::metadata(&done).unwrap().modified().unwrap();
+    // half-written: the run finished but the analysis did not
+    let half = tmp.path().join("s/alpha-0.650");
+    std::fs::remove_file(half.join("point.json")).unwrap();
+    std::fs::remove_file(half.join("exponents.json")).unwrap();
+    std::fs::write(half.join("moments.csv"), "garbage").unwrap();
+    let o = scan_into(tmp.path(), "s", &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::metadata(&done).unwrap().modified().unwrap(), stamp);
+    assert!(half.join("point.json").is_file());
+    assert_eq!(summary(&tmp.path().join("s")), before);
+    // the same directory with other parameters is refused
+    let mut other = SCAN.to_vec();
+    other.extend(["--runs", "3", "--out", "s"]);
+    let o = smolsed(tmp.path(), &other);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("different scan"));
+}
+
+#[test]
+fn scan_bad_input_gets_one_line_exit_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (args, needle) in [
+        (vec!["--engine", "fem", "--alpha", "0.5"], "unknown engine"),
+        (vec!["--alpha", "0.2:0.1:0.05"], "--alpha"),
+        (vec!["--alpha", "1.5"], "(0, 1]"),
+        (vec!["--alpha", "0.5", "--shard", "3/3"], "--shard"),
+        (vec!["--alpha", "0.5", "--force"], "--force"),
+        (vec!["--alpha", "0.5", "--rtol", "-1"], "rtol"),
+        (vec!["--alpha", "0.5", "--kernels", "sum"], "engine flag"),
+        (
+            vec!["--engine", "particles", "--alpha", "0.5", "--df", "2"],
+            "--df",
+        ),
+        (vec!["--alpha", "0.5", "--tau-window", "3"], "tau-window"),
+    ] {
+        let mut full = vec!["scan"];
+        full.extend(args.iter().copied());
+        full.extend(["--out", "never"]);
+        let o = smolsed(tmp.path(), &full);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!tmp.path().join("never").exists(), "{args:?} wrote output");
+    }
+}
