@@ -63,8 +63,13 @@ fn parse_window(text: Option<&str>, default: Window, name: &str) -> anyhow::Resu
     }
 }
 
-/// Reads a CSV into rows of named f64 columns (the named columns must exist).
-fn read_columns(path: &Path, names: &[&str], optional: &[&str]) -> anyhow::Result<Vec<Vec<f64>>> {
+/// Reads a CSV into rows of named f64 columns (the named columns must
+/// exist; `optional` ones and empty fields read as NaN).
+pub fn read_columns(
+    path: &Path,
+    names: &[&str],
+    optional: &[&str],
+) -> anyhow::Result<Vec<Vec<f64>>> {
     let mut reader = csv::Reader::from_path(path)
         .map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
     let headers = reader
@@ -88,7 +93,13 @@ fn read_columns(path: &Path, names: &[&str], optional: &[&str]) -> anyhow::Resul
             .map(|i| match i {
                 Some(i) => rec
                     .get(*i)
-                    .and_then(|v| v.parse::<f64>().ok())
+                    .and_then(|v| {
+                        if v.is_empty() {
+                            Some(f64::NAN)
+                        } else {
+                            v.parse::<f64>().ok()
+                        }
+                    })
                     .ok_or_else(|| {
                         usage(format!(
                             "malformed {} at data line {}",

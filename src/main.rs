@@ -11,6 +11,7 @@ mod images;
 mod mc_cmd;
 mod output;
 mod particles_cmd;
+mod plot;
 mod run;
 mod scan_cmd;
 mod theory_cmd;
@@ -38,6 +39,8 @@ enum Command {
     Analyze(analyze::AnalyzeArgs),
     /// Run one engine over a grid of alpha (and d_f, bins per decade) and summarise every point.
     Scan(scan_cmd::ScanArgs),
+    /// Draw the paper's figures (PNG, SVG and CSV) from a run or scan directory into DIR/figures.
+    Plot(plot::PlotArgs),
     /// Assemble the shards of a scan (from --shard i/n) into one scan directory.
     Merge(scan_cmd::MergeArgs),
     /// Print the kernel exponents mu, nu, lambda and the self-consistent d_f (paper eqs. 8-11).
@@ -99,6 +102,7 @@ fn main() -> ExitCode {
         Some(Command::Theory(args)) => theory_cmd::theory(args),
         Some(Command::Scan(args)) => scan_cmd::scan(args),
         Some(Command::Merge(args)) => scan_cmd::merge(args),
+        Some(Command::Plot(args)) => plot::plot(args),
         None => run::run(config::RunArgs::default()),
     };
     match result {

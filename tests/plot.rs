@@ -1,0 +1,116 @@
+//! `smolsed plot`: every figure as PNG, SVG and the CSV of what is drawn,
+//! for run and scan directories; bad input refused.
+
+mod common;
+use common::smolsed;
+use std::path::Path;
+
+fn assert_figure(dir: &Path, name: &str) -> String {
+    let png = std::fs::read(dir.join(format!("figures/{name}.png"))).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}.png is not a PNG");
+    let svg = std::fs::read_to_string(dir.join(format!("figures/{name}.svg"))).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("</svg>"),
+        "{name}.svg"
+    );
+    std::fs::read_to_string(dir.join(format!("figures/{name}.csv"))).unwrap()
+}
+
+#[test]
+fn run_and_scan_directories_get_their_figures() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path();
+    let ok = |args: &[&str]| {
+        let o = smolsed(p, args);
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    ok(&[
+        "particles",
+        "--monomers",
+        "20000",
+        "--s-values",
+        "20,50,100",
+        "--out",
+        "pa",
+    ]);
+    ok(&["run", "--out", "ode"]);
+    ok(&["mc", "--particles", "50000", "--out", "mc"]);
+    // the default d_f window does not fit so small a run: plot says so
+    let o = smolsed(p, &["plot", "pa"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("run smolsed analyze"));
+    ok(&["analyze", "pa", "--df-window", "5:300"]);
+    ok(&["plot", "pa", "--with", "ode", "mc"]);
+    for name in [
+        "phi_collapse",
+        "phi_cumulative",
+        "rg_mass",
+        "local_df",
+        "aspect_ratio",
+        "linear_size",
+        "engines_phi",
+        "engines_growth",
+    ] {
+        assert_figure(&p.join("pa"), name);
+    }
+    // the collapse CSV holds exactly the scaling points drawn: every
+    // (x, φ) of scaling.csv with φ ≥ 1e-7, per output
+    let csv = assert_figure(&p.join("pa"), "phi_collapse");
+    let drawn = csv
+        .lines()
+        .filter(|l| l.starts_with("\"s = ") || l.starts_with("s = "))
+        .count();
+    let scaling = std::fs::read_to_string(p.join("pa/scaling.csv")).unwrap();
+    let expected = scaling
+        .lines()
+        .skip(1)
+        .filter(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap() >= 1e-7)
+        .count();
+    assert_eq!(drawn, expected);
+    // engines: one φ curve and one s(t) series per directory
+    let engines = assert_figure(&p.join("pa"), "engines_growth");
+    for label in ["particles (rods)", "ode, α = 0.55", "mc, α = 0.55"] {
+        assert!(engines.contains(label), "no {label} in engines_growth.csv");
+    }
+
+    ok(&[
+        "scan",
+        "--engine",
+        "mc",
+        "--alpha",
+        "0.55,0.6",
+        "--particles",
+        "20000",
+        "--out",
+        "sc",
+    ]);
+    ok(&["plot", "sc"]);
+    let tau = assert_figure(&p.join("sc"), "tau_alpha");
+    assert_eq!(
+        tau.lines().filter(|l| l.starts_with("mc: fitted")).count(),
+        2
+    );
+}
+
+#[test]
+fn plot_refuses_what_it_cannot_draw() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::create_dir(tmp.path().join("empty")).unwrap();
+    for (args, needle) in [
+        (vec!["plot", "missing"], "not a directory"),
+        (vec!["plot", "empty"], "neither a run directory"),
+        (
+            vec!["plot", "empty", "--with", "missing"],
+            "not a run directory",
+        ),
+    ] {
+        let o = smolsed(tmp.path(), &args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
