@@ -15,6 +15,7 @@ mod plot;
 mod run;
 mod scan_cmd;
 mod theory_cmd;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -41,6 +42,8 @@ enum Command {
     Scan(scan_cmd::ScanArgs),
     /// Draw the paper's figures (PNG, SVG and CSV) from a run or scan directory into DIR/figures.
     Plot(plot::PlotArgs),
+    /// Check one claim of the paper (or all) and write its verdicts, data and figures.
+    Validate(validate::ValidateArgs),
     /// Assemble the shards of a scan (from --shard i/n) into one scan directory.
     Merge(scan_cmd::MergeArgs),
     /// Print the kernel exponents mu, nu, lambda and the self-consistent d_f (paper eqs. 8-11).
@@ -103,6 +106,7 @@ fn main() -> ExitCode {
         Some(Command::Scan(args)) => scan_cmd::scan(args),
         Some(Command::Merge(args)) => scan_cmd::merge(args),
         Some(Command::Plot(args)) => plot::plot(args),
+        Some(Command::Validate(args)) => validate::validate(args),
         None => run::run(config::RunArgs::default()),
     };
     match result {

@@ -28,7 +28,7 @@ pub struct PlotArgs {
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Mark {
+pub(crate) enum Mark {
     Line,
     Dashed,
     Points,
@@ -37,7 +37,7 @@ enum Mark {
 
 /// One labelled series: `(x, y, error)` with NaN error for none.
 #[derive(Debug, Clone)]
-struct Series {
+pub(crate) struct Series {
     label: String,
     mark: Mark,
     points: Vec<[f64; 3]>,
@@ -45,18 +45,18 @@ struct Series {
 
 /// A figure: what is drawn, not how.
 #[derive(Debug, Clone)]
-struct Figure {
-    name: String,
-    title: String,
-    x_label: String,
-    y_label: String,
-    log_x: bool,
-    log_y: bool,
-    series: Vec<Series>,
+pub(crate) struct Figure {
+    pub name: String,
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    pub series: Vec<Series>,
 }
 
 impl Series {
-    fn new(label: impl Into<String>, mark: Mark, points: Vec<[f64; 3]>) -> Self {
+    pub(crate) fn new(label: impl Into<String>, mark: Mark, points: Vec<[f64; 3]>) -> Self {
         Series {
             label: label.into(),
             mark,
@@ -763,6 +763,13 @@ fn scan_figures(dir: &Path) -> anyhow::Result<Vec<Figure>> {
         series: tau,
     });
     Ok(figs)
+}
+
+/// Renders one figure into `dir` (created if needed).
+pub(crate) fn render_figure(fig: Figure, dir: &Path) -> anyhow::Result<String> {
+    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    render(fig, dir)
 }
 
 /// Draws every figure the directory has the data for.

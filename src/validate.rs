@@ -1,0 +1,825 @@
+//! `smolsed validate NAME [--quick]`: one command per claim of the paper and
+//! of the design, each run through the same commands a user runs, each
+//! writing its verdicts (reference, ours, error, tolerance, pass/fail),
+//! the figures behind them and the data they were read from.
+//!
+//! Results go to `validation/results/NAME/` (`--quick`:
+//! `validation/results-quick/`), heavy run directories to
+//! `validation/work[-quick]/`, which later calls reuse: the particle scan
+//! is shared by the d_f, τ, aspect-ratio and appendix cases and is
+//! resumable like every scan.
+
+use crate::analyze::read_columns;
+use crate::config::RunArgs;
+use crate::output::write_atomic;
+use crate::particles_cmd::ParticlesArgs;
+use crate::plot::{Figure, Mark, Series};
+use crate::usage;
+use anyhow::Context;
+use clap::Args;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Flags of `smolsed validate`.
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// A case (exact, ode-vs-mc, convergence, df-alpha, tau-alpha, aspect, rods-rosettes, appendix) or all.
+    #[arg(default_value = "all")]
+    pub name: String,
+    /// Reduced sizes (what CI runs, about a minute for all cases).
+    #[arg(long)]
+    pub quick: bool,
+    /// Results root [default: validation/results, or validation/results-quick with --quick].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Where the run directories go [default: validation/work, or validation/work-quick].
+    #[arg(long)]
+    pub work: Option<PathBuf>,
+}
+
+/// The cases, in the order `all` runs them.
+pub const CASES: [&str; 8] = [
+    "exact",
+    "convergence",
+    "ode-vs-mc",
+    "df-alpha",
+    "tau-alpha",
+    "aspect",
+    "rods-rosettes",
+    "appendix",
+];
+
+/// One checked claim.
+#[derive(Debug, Clone, Serialize)]
+pub struct Verdict {
+    case: String,
+    claim: String,
+    reference: String,
+    ours: String,
+    error: String,
+    tolerance: String,
+    /// `None`: reported, not judged (no independent reference).
+    pass: Option<bool>,
+}
+
+struct Ctx {
+    quick: bool,
+    results: PathBuf,
+    work: PathBuf,
+}
+
+impl Ctx {
+    fn work_dir(&self, name: &str) -> PathBuf {
+        self.work.join(name)
+    }
+
+    /// A fresh run directory under the work root (cleared first).
+    fn fresh(&self, name: &str) -> anyhow::Result<PathBuf> {
+        let d = self.work_dir(name);
+        if d.exists() {
+            std::fs::remove_dir_all(&d).with_context(|| format!("cannot clear {}", d.display()))?;
+        }
+        if let Some(p) = d.parent() {
+            std::fs::create_dir_all(p)?;
+        }
+        Ok(d)
+    }
+}
+
+fn verdict(
+    case: &str,
+    claim: impl Into<String>,
+    reference: impl Into<String>,
+    ours: impl Into<String>,
+    error: impl Into<String>,
+    tolerance: impl Into<String>,
+    pass: Option<bool>,
+) -> Verdict {
+    Verdict {
+        case: case.into(),
+        claim: claim.into(),
+        reference: reference.into(),
+        ours: ours.into(),
+        error: error.into(),
+        tolerance: tolerance.into(),
+        pass,
+    }
+}
+
+fn json(path: &Path) -> anyhow::Result<serde_json::Value> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    Ok(serde_json::from_str(&text)?)
+}
+
+fn ode(out: &Path, f: impl FnOnce(&mut RunArgs)) -> anyhow::Result<()> {
+    let mut a = RunArgs {
+        out: Some(out.to_path_buf()),
+        ..Default::default()
+    };
+    f(&mut a);
+    crate::run::run(a)
+}
+
+fn analyse(dir: &Path, tau: Option<&str>, df: Option<&str>) -> anyhow::Result<serde_json::Value> {
+    crate::analyze::analyze(crate::analyze::AnalyzeArgs {
+        dir: dir.to_path_buf(),
+        tau_window: tau.map(String::from),
+        tail_window: None,
+        collapse_window: None,
+        df_window: df.map(String::from),
+    })?;
+    json(&dir.join("exponents.json"))
+}
+
+/// Copies `figures/NAME.*` of a directory into the case's results.
+fn keep_figures(from: &Path, to: &Path, names: &[&str]) -> anyhow::Result<()> {
+    let dst = to.join("figures");
+    std::fs::create_dir_all(&dst)?;
+    for n in names {
+        for ext in ["png", "svg", "csv"] {
+            let f = format!("{n}.{ext}");
+            std::fs::copy(from.join("figures").join(&f), dst.join(&f))
+                .with_context(|| format!("no figure {f} in {}", from.display()))?;
+        }
+    }
+    Ok(())
+}
+
+fn plot(dir: &Path, with: &[PathBuf]) -> anyhow::Result<()> {
+    crate::plot::plot(crate::plot::PlotArgs {
+        dir: dir.to_path_buf(),
+        with: with.to_vec(),
+    })
+}
+
+fn rel(ours: f64, reference: f64) -> f64 {
+    (ours - reference) / reference
+}
+
+fn pct(x: f64) -> String {
+    format!("{:+.4}%", 100.0 * x)
+}
+
+/// Kernel, when, end time, tolerance, exact (M0, M2) at t.
+type ExactCase = (&'static str, &'static str, f64, f64, fn(f64) -> (f64, f64));
+
+/// The exact solutions: moments of the constant, sum and product kernels
+/// from monodisperse initial conditions (n0 = 1, dn/dt with the ½ of paper
+/// eq. 5): constant M0 = 1/(1 + t/2), M2 = 1 + t; sum M0 = e^{−t},
+/// M2 = e^{2t}; product (t < 1) M0 = 1 − t/2, M2 = 1/(1 − t).
+fn exact(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+    let cases: [ExactCase; 3] = [
+        (
+            "sum",
+            "s = 10⁴ (t = ln 10⁴ / 2)",
+            0.5 * 1e4f64.ln(),
+            0.01,
+            |t| ((-t).exp(), (2.0 * t).exp()),
+        ),
+        ("constant", "mean mass ×100 (t = 198)", 198.0, 0.002, |t| {
+            (1.0 / (1.0 + 0.5 * t), 1.0 + t)
+        }),
+        ("product", "t = 0.8", 0.8, 0.015, |t| {
+            (1.0 - 0.5 * t, 1.0 / (1.0 - t))
+        }),
+    ];
+    let mut out = Vec::new();
+    let mut series = Vec::new();
+    for (kernel, when, t_end, tol, exact) in cases {
+        let dir = ctx.fresh(&format!("exact/{kernel}"))?;
+        let times: Vec<f64> = (1..=8).map(|k| t_end * k as f64 / 8.0).collect();
+        ode(&dir, |a| {
+            a.kernel = Some(kernel.into());
+            a.init = Some("monodisperse".into());
+            a.times = Some(times.clone());
+        })?;
+        let rows = read_columns(&dir.join("moments.csv"), &["t", "m0", "m2"], &[])?;
+        let last = rows.last().context("no outputs")?;
+        let (m0, m2) = exact(last[0]);
+        let (e0, e2) = (rel(last[1], m0), rel(last[2], m2));
+        out.push(verdict(
+            "exact",
+            format!("{kernel} kernel, M2 at {when}, B = 20"),
+            format!("{m2:.6e} (exact)"),
+            format!("{:.6e}", last[2]),
+            pct(e2),
+            format!("±{}%", 100.0 * tol),
+            Some(e2.abs() <= tol),
+        ));
+        out.push(verdict(
+            "exact",
+            format!("{kernel} kernel, M0 at {when}, B = 20"),
+            format!("{m0:.6e} (exact)"),
+            format!("{:.6e}", last[1]),
+            pct(e0),
+            format!("±{}%", 100.0 * tol),
+            Some(e0.abs() <= tol),
+        ));
+        series.push(Series::new(
+            format!("{kernel}: |M2 − exact| / exact"),
+            Mark::ErrorBars,
+            rows.iter()
+                .map(|r| [r[0] / t_end, rel(r[2], exact(r[0]).1).abs().max(1e-12), 0.0])
+                .collect(),
+        ));
+    }
+    crate::plot::render_figure(
+        Figure {
+            name: "exact_m2_error".into(),
+            title: "Relative error of M2 against the exact solutions".into(),
+            x_label: "t / t_end".into(),
+            y_label: "|M2 − M2,exact| / M2,exact".into(),
+            log_x: false,
+            log_y: true,
+            series,
+        },
+        &res.join("figures"),
+    )?;
+    Ok(out)
+}
+
+/// Grid convergence of the diffsed ODE (α = 0.55): the time to reach
+/// s = 10⁴ and τ on B = 10, 20, 40 against B = 80.
+fn convergence(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+    let (bins, s_end): (&[u64], f64) = if ctx.quick {
+        (&[10, 20, 40], 1e3)
+    } else {
+        (&[10, 20, 40, 80], 1e4)
+    };
+    let mut rows = Vec::new();
+    for &b in bins {
+        let dir = ctx.fresh(&format!("convergence/b{b}"))?;
+        ode(&dir, |a| {
+            a.bins_per_decade = Some(b);
+            a.s_values = Some(vec![
+                s_end / 100.0,
+                s_end / 30.0,
+                s_end / 10.0,
+                s_end / 3.0,
+                s_end,
+            ]);
+        })?;
+        let m = read_columns(&dir.join("moments.csv"), &["t", "m0"], &[])?;
+        let e = analyse(&dir, None, None)?;
+        let last = m.last().context("no outputs")?;
+        rows.push((b, last[0], last[1], e["tau"].as_f64().unwrap_or(f64::NAN)));
+    }
+    let finest = *rows.last().unwrap();
+    let mut out = Vec::new();
+    let mut series = [Vec::new(), Vec::new()];
+    for &(b, t, m0, tau) in &rows[..rows.len() - 1] {
+        let (et, em) = (rel(t, finest.1), rel(m0, finest.2));
+        series[0].push([b as f64, et.abs().max(1e-9), 0.0]);
+        series[1].push([b as f64, em.abs().max(1e-9), 0.0]);
+        let judged = b == 20;
+        out.push(verdict(
+            "convergence",
+            format!(
+                "diffsed α = 0.55, t at s = {s_end:.0}, B = {b} against B = {}",
+                finest.0
+            ),
+            format!("{:.6}", finest.1),
+            format!("{t:.6}"),
+            pct(et),
+            if judged {
+                "±1%".into()
+            } else {
+                "—".to_string()
+            },
+            judged.then_some(et.abs() <= 0.01),
+        ));
+        out.push(verdict(
+            "convergence",
+            format!(
+                "diffsed α = 0.55, M0 at s = {s_end:.0}, B = {b} against B = {}",
+                finest.0
+            ),
+            format!("{:.6e}", finest.2),
+            format!("{m0:.6e}"),
+            pct(em),
+            if judged {
+                "±1%".into()
+            } else {
+                "—".to_string()
+            },
+            judged.then_some(em.abs() <= 0.01),
+        ));
+        out.push(verdict(
+            "convergence",
+            format!(
+                "diffsed α = 0.55, τ at s = {s_end:.0}, B = {b} against B = {}",
+                finest.0
+            ),
+            format!("{:.4}", finest.3),
+            format!("{tau:.4}"),
+            format!("{:+.4}", tau - finest.3),
+            if judged {
+                "±0.02".into()
+            } else {
+                "—".to_string()
+            },
+            judged.then_some((tau - finest.3).abs() <= 0.02),
+        ));
+    }
+    crate::plot::render_figure(
+        Figure {
+            name: "grid_convergence".into(),
+            title: format!("Grid convergence, diffsed α = 0.55 at s = {s_end:.0}"),
+            x_label: "bins per decade B".into(),
+            y_label: format!("relative difference from B = {}", finest.0),
+            log_x: true,
+            log_y: true,
+            series: vec![
+                Series::new("t(s)", Mark::ErrorBars, series[0].clone()),
+                Series::new("M0", Mark::ErrorBars, series[1].clone()),
+            ],
+        },
+        &res.join("figures"),
+    )?;
+    Ok(out)
+}
+
+/// The ODE against the Monte Carlo of the same kernel: the time at which
+/// each s-value is reached and M0 there, in standard errors of the MC.
+fn ode_vs_mc(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+    let (particles, runs) = if ctx.quick {
+        (100_000, 4)
+    } else {
+        (1_000_000, 8)
+    };
+    let s_values = vec![20.0, 50.0, 150.0, 400.0, 1000.0];
+    let o = ctx.fresh("ode-vs-mc/ode")?;
+    let m = ctx.fresh("ode-vs-mc/mc")?;
+    ode(&o, |a| a.s_values = Some(s_values.clone()))?;
+    crate::mc_cmd::mc(RunArgs {
+        particles: Some(particles),
+        runs: Some(runs),
+        s_values: Some(s_values.clone()),
+        out: Some(m.clone()),
+        ..Default::default()
+    })?;
+    let od = read_columns(&o.join("moments.csv"), &["t", "m0", "s"], &[])?;
+    let mc = read_columns(
+        &m.join("moments.csv"),
+        &["t", "m0", "s", "t_se", "m0_se"],
+        &[],
+    )?;
+    let mut out = Vec::new();
+    for (a, b) in od.iter().zip(&mc) {
+        let zt = (b[0] - a[0]) / b[3];
+        let zm = (b[1] - a[1]) / b[4];
+        out.push(verdict(
+            "ode-vs-mc",
+            format!(
+                "diffsed α = 0.55: t and M0 at s = {:.0} (MC {particles} × {runs})",
+                a[2]
+            ),
+            format!("ODE t = {:.5}, M0 = {:.5e}", a[0], a[1]),
+            format!(
+                "MC t = {:.5} ± {:.5}, M0 = {:.5e} ± {:.1e}",
+                b[0], b[3], b[1], b[4]
+            ),
+            format!(
+                "z_t = {zt:+.2}, z_M0 = {zm:+.2} ({} in t)",
+                pct(rel(b[0], a[0]))
+            ),
+            "|z| ≤ 4".to_string(),
+            Some(zt.abs() <= 4.0 && zm.abs() <= 4.0),
+        ));
+    }
+    analyse(&o, None, None)?;
+    analyse(&m, None, None)?;
+    plot(&o, &[m])?;
+    keep_figures(&o, res, &["engines_phi", "engines_growth"])?;
+    Ok(out)
+}
+
+/// The particle scan over α shared by the particle cases.
+fn particle_scan(ctx: &Ctx) -> anyhow::Result<PathBuf> {
+    let dir = ctx.work_dir("particles-scan");
+    let mut args: Vec<String> = if ctx.quick {
+        [
+            "--engine",
+            "particles",
+            "--alpha",
+            "0.45,0.5,0.55,0.65",
+            "--monomers",
+            "30000",
+            "--runs",
+            "2",
+            "--s-values",
+            "20,50,100",
+            "--df-window",
+            "10:300",
+        ]
+        .map(String::from)
+        .to_vec()
+    } else {
+        [
+            "--engine",
+            "particles",
+            "--alpha",
+            "0.40:0.65:0.05",
+            "--runs",
+            "4",
+            "--df-window",
+            "30:3000",
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    args.extend(["--out".into(), dir.display().to_string()]);
+    std::fs::create_dir_all(&ctx.work)?;
+    crate::scan_cmd::scan(crate::scan_cmd::ScanArgs { args })?;
+    Ok(dir)
+}
+
+/// The rosette run at α = 0.5 shared by the rods-against-rosettes cases.
+fn rosettes(ctx: &Ctx) -> anyhow::Result<PathBuf> {
+    let dir = ctx.work_dir("rosettes-0.50");
+    if dir.join("exponents.json").is_file() {
+        return Ok(dir);
+    }
+    let dir = ctx.fresh("rosettes-0.50")?;
+    let mut a = ParticlesArgs {
+        alpha: Some(0.5),
+        monomer: Some("rosettes".into()),
+        out: Some(dir.clone()),
+        ..Default::default()
+    };
+    if ctx.quick {
+        a.monomers = Some(10_000);
+        a.runs = Some(2);
+        a.s_values = Some(vec![20.0, 50.0, 150.0]);
+    } else {
+        a.runs = Some(2);
+    }
+    crate::particles_cmd::particles(a)?;
+    analyse(
+        &dir,
+        None,
+        Some(if ctx.quick { "10:500" } else { "30:3000" }),
+    )?;
+    Ok(dir)
+}
+
+fn summary_rows(scan: &Path) -> anyhow::Result<Vec<Vec<f64>>> {
+    read_columns(
+        &scan.join("summary.csv"),
+        &[
+            "alpha",
+            "df",
+            "df_err",
+            "tau",
+            "tau_err",
+            "aspect_ratio",
+            "aspect_ratio_err",
+        ],
+        &[],
+    )
+}
+
+/// d_f from R_g against m over α, against max[2, 1/(1 − α)] and the
+/// paper's 2.2 ± 0.1 (α = 0.55) and 2.05 ± 0.1 (α = 0.5).
+fn df_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+    let scan = particle_scan(ctx)?;
+    plot(&scan, &[])?;
+    keep_figures(&scan, res, &["df_alpha"])?;
+    let point = scan.join("alpha-0.550");
+    plot(&point, &[])?;
+    keep_figures(&point, res, &["rg_mass", "local_df"])?;
+    let mut out = Vec::new();
+    for r in summary_rows(&scan)? {
+        let (a, df, err) = (r[0], r[1], r[2]);
+        let theory = (1.0 / (1.0 - a)).max(2.0);
+        let paper = match a {
+            a if (a - 0.55).abs() < 1e-9 => Some(2.2),
+            a if (a - 0.5).abs() < 1e-9 => Some(2.05),
+            _ => None,
+        };
+        let reference = match paper {
+            Some(p) => format!("paper {p} ± 0.1; theory {theory:.3}"),
+            None => format!("theory max[2, 1/(1−α)] = {theory:.3}"),
+        };
+        let against = paper.unwrap_or(theory);
+        out.push(verdict(
+            "df-alpha",
+            format!("particles α = {a}: d_f from R_g against m"),
+            reference,
+            format!("{df:.3} ± {err:.3}"),
+            format!("{:+.3}", df - against),
+            "±0.1".to_string(),
+            Some((df - against).abs() <= 0.1),
+        ));
+    }
+    Ok(out)
+}
+
+/// τ: the mean-field ODE over α to s = 10⁵ and the particle simulation at
+/// α = 0.55, against the paper's 1.6 ± 0.1.
+fn tau_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+    let mut out = Vec::new();
+    let scan = particle_scan(ctx)?;
+    for r in summary_rows(&scan)? {
+        if (r[0] - 0.55).abs() < 1e-9 {
+            out.push(verdict(
+                "tau-alpha",
+                "particles α = 0.55: τ of φ ~ x^−τ at the last s-value",
+                "paper 1.6 ± 0.1",
+                format!("{:.3} ± {:.3}", r[3], r[4]),
+                format!("{:+.3}", r[3] - 1.6),
+                "±0.1".to_string(),
+                Some((r[3] - 1.6).abs() <= 0.1),
+            ));
+        }
+    }
+    let dir = ctx.fresh("tau-ode-scan")?;
+    let s = if ctx.quick {
+        "100,1000,10000"
+    } else {
+        "100,300,1000,3000,10000,30000,100000"
+    };
+    let args = [
+        "--engine",
+        "ode",
+        "--alpha",
+        "0.55:0.65:0.05",
+        "--s-values",
+        s,
+        "--out",
+    ]
+    .map(String::from)
+    .into_iter()
+    .chain([dir.display().to_string()])
+    .collect();
+    crate::scan_cmd::scan(crate::scan_cmd::ScanArgs { args })?;
+    for r in summary_rows(&dir)? {
+        out.push(verdict(
+            "tau-alpha",
+            format!(
+                "mean-field ODE α = {}: τ at s = {}",
+                r[0],
+                s.rsplit(',').next().unwrap_or("")
+            ),
+            "paper (particles) 1.6 ± 0.1",
+            format!("{:.3} ± {:.3}", r[3], r[4]),
+            format!("{:+.3}", r[3] - 1.6),
+            "±0.1".to_string(),
+            Some((r[3] - 1.6).abs() <= 0.1),
+        ));
+    }
+    plot(&dir, &[])?;
+    keep_figures(&dir, res, &["tau_alpha"])?;
+    Ok(out)
+}
+
+/// The projected aspect ratio at large D, α = 0.5, rods and rosettes.
+fn aspect(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+    let rods = particle_scan(ctx)?.join("alpha-0.500");
+    let ros = rosettes(ctx)?;
+    plot(&rods, std::slice::from_ref(&ros))?;
+    keep_figures(&rods, res, &["aspect_ratio"])?;
+    let mut out = Vec::new();
+    for (label, dir) in [("rods", &rods), ("rosettes", &ros)] {
+        let e = json(&dir.join("exponents.json"))?;
+        let (a, err) = (
+            e["aspect_ratio"].as_f64().unwrap_or(f64::NAN),
+            e["aspect_ratio_err"].as_f64().unwrap_or(f64::NAN),
+        );
+        out.push(verdict(
+            "aspect",
+            format!("α = 0.5 {label}: D_w/D for D ≥ 5"),
+            "paper 0.65 ± 0.05",
+            format!("{a:.3} ± {err:.3}"),
+            format!("{:+.3}", a - 0.65),
+            "±0.05".to_string(),
+            Some((a - 0.65).abs() <= 0.05),
+        ));
+    }
+    Ok(out)
+}
+
+/// Rods against rosettes at α = 0.5: the same d_f (paper 2.05 ± 0.1).
+fn rods_rosettes(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+    let rods = particle_scan(ctx)?.join("alpha-0.500");
+    let ros = rosettes(ctx)?;
+    plot(&ros, &[])?;
+    keep_figures(&ros, res, &["rg_mass", "local_df"])?;
+    let df = |d: &Path| -> anyhow::Result<(f64, f64)> {
+        let e = json(&d.join("exponents.json"))?;
+        Ok((
+            e["df"].as_f64().unwrap_or(f64::NAN),
+            e["df_err"].as_f64().unwrap_or(f64::NAN),
+        ))
+    };
+    let (r, s) = (df(&rods)?, df(&ros)?);
+    let mut out = Vec::new();
+    for (label, (v, e)) in [("rods", r), ("rosettes", s)] {
+        out.push(verdict(
+            "rods-rosettes",
+            format!("α = 0.5 {label}: d_f"),
+            "paper 2.05 ± 0.1",
+            format!("{v:.3} ± {e:.3}"),
+            format!("{:+.3}", v - 2.05),
+            "±0.1".to_string(),
+            Some((v - 2.05).abs() <= 0.1),
+        ));
+    }
+    let diff = r.0 - s.0;
+    let sigma = (r.1 * r.1 + s.1 * s.1).sqrt();
+    out.push(verdict(
+        "rods-rosettes",
+        "α = 0.5: rods and rosettes reach the same d_f",
+        "difference 0",
+        format!("{diff:+.3} ± {sigma:.3}"),
+        format!("{:.1} σ", diff.abs() / sigma),
+        "±0.1".to_string(),
+        Some(diff.abs() <= 0.1),
+    ));
+    Ok(out)
+}
+
+/// The appendix: the linear-size distribution of the α = 0.5 rods,
+/// rescaled by D* = M(3)/M(2), collapses; and D* ∝ s^{1/d_f}.
+fn appendix(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+    let rods = particle_scan(ctx)?.join("alpha-0.500");
+    plot(&rods, &[])?;
+    keep_figures(&rods, res, &["linear_size"])?;
+    let rows = read_columns(
+        &rods.join("linear_size.csv"),
+        &["s", "d_star", "y", "psi"],
+        &[],
+    )?;
+    let e = json(&rods.join("exponents.json"))?;
+    let df = e["linear_size_df"].as_f64().unwrap_or(f64::NAN);
+    // D* against s: slope of ln D* on ln s over the outputs
+    let mut outputs: Vec<(f64, f64)> = Vec::new();
+    let mut curves: Vec<Vec<smolsed_analysis::ScalingPoint>> = Vec::new();
+    for r in &rows {
+        if outputs.last().is_none_or(|o| o.0 != r[0]) {
+            outputs.push((r[0], r[1]));
+            curves.push(Vec::new());
+        }
+        curves
+            .last_mut()
+            .unwrap()
+            .push(smolsed_analysis::ScalingPoint {
+                x: r[2],
+                phi: r[3],
+                x_lo: r[2],
+                dx: 0.0,
+            });
+    }
+    let points: Vec<(f64, f64)> = outputs.iter().map(|o| (o.0.ln(), o.1.ln())).collect();
+    let fit = smolsed_analysis::fit_line(&points).context("D* at fewer than two outputs")?;
+    let (spread, n) =
+        smolsed_analysis::collapse_spread(&curves, smolsed_analysis::Window { lo: 0.3, hi: 2.0 })
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let tol = if ctx.quick { 0.5 } else { 0.3 };
+    Ok(vec![
+        verdict(
+            "appendix",
+            "α = 0.5 rods: D* = M(3)/M(2) grows as s^{1/d_f}",
+            format!("1/d_f = {:.3}", 1.0 / df),
+            format!("{:.3} ± {:.3}", fit.slope, fit.slope_err),
+            pct(rel(fit.slope, 1.0 / df)),
+            "±5%".to_string(),
+            Some(rel(fit.slope, 1.0 / df).abs() <= 0.05),
+        ),
+        verdict(
+            "appendix",
+            format!(
+                "α = 0.5 rods: ψ(D/D*) of s = {} collapse (rms spread of ln ψ, y ∈ [0.3, 2], {n} points)",
+                outputs
+                    .iter()
+                    .map(|o| format!("{:.0}", o.0))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            "one curve (spread 0)",
+            format!("{spread:.3}"),
+            format!("{spread:.3}"),
+            format!("≤ {tol}"),
+            Some(spread <= tol),
+        ),
+    ])
+}
+
+fn write_case(res: &Path, name: &str, verdicts: &[Verdict]) -> anyhow::Result<()> {
+    write_atomic(res, "verdict.json", |w| {
+        serde_json::to_writer_pretty(&mut *w, verdicts)?;
+        writeln!(w)?;
+        Ok(())
+    })?;
+    write_atomic(res, "verdict.md", |w| {
+        writeln!(w, "# {name}\n")?;
+        write_table(w, verdicts)?;
+        Ok(())
+    })
+}
+
+fn write_table(w: &mut dyn std::io::Write, verdicts: &[Verdict]) -> anyhow::Result<()> {
+    writeln!(
+        w,
+        "| case | claim | reference | ours | error | tolerance | verdict |"
+    )?;
+    writeln!(w, "|---|---|---|---|---|---|---|")?;
+    for v in verdicts {
+        let mark = match v.pass {
+            Some(true) => "pass",
+            Some(false) => "**fail**",
+            None => "reported",
+        };
+        writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} | {mark} |",
+            v.case, v.claim, v.reference, v.ours, v.error, v.tolerance
+        )?;
+    }
+    Ok(())
+}
+
+/// Runs one case or all of them.
+pub fn validate(args: ValidateArgs) -> anyhow::Result<()> {
+    let names: Vec<&str> = if args.name == "all" {
+        CASES.to_vec()
+    } else if let Some(n) = CASES.iter().find(|c| **c == args.name) {
+        vec![*n]
+    } else {
+        return Err(usage(format!(
+            "unknown validation case '{}' (expected all or one of {})",
+            args.name,
+            CASES.join(", ")
+        )));
+    };
+    let suffix = if args.quick { "-quick" } else { "" };
+    let ctx = Ctx {
+        quick: args.quick,
+        results: args
+            .out
+            .unwrap_or_else(|| PathBuf::from(format!("validation/results{suffix}"))),
+        work: args
+            .work
+            .unwrap_or_else(|| PathBuf::from(format!("validation/work{suffix}"))),
+    };
+    let mut all = Vec::new();
+    for name in names {
+        let started = std::time::Instant::now();
+        eprintln!("validate {name}{}", if ctx.quick { " (quick)" } else { "" });
+        let res = ctx.results.join(name);
+        std::fs::create_dir_all(res.join("figures"))
+            .with_context(|| format!("cannot create {}", res.display()))?;
+        let verdicts = match name {
+            "exact" => exact(&ctx, &res),
+            "convergence" => convergence(&ctx, &res),
+            "ode-vs-mc" => ode_vs_mc(&ctx, &res),
+            "df-alpha" => df_alpha(&ctx, &res),
+            "tau-alpha" => tau_alpha(&ctx, &res),
+            "aspect" => aspect(&ctx, &res),
+            "rods-rosettes" => rods_rosettes(&ctx, &res),
+            _ => appendix(&ctx, &res),
+        }
+        .with_context(|| format!("validation case {name}"))?;
+        write_case(&res, name, &verdicts)?;
+        eprintln!(
+            "validate {name}: {} of {} pass ({:.1} s)",
+            verdicts.iter().filter(|v| v.pass == Some(true)).count(),
+            verdicts.len(),
+            started.elapsed().as_secs_f64()
+        );
+        all.extend(verdicts);
+    }
+    if args.name == "all" {
+        write_atomic(&ctx.results, "verdicts.md", |w| {
+            writeln!(
+                w,
+                "# Verdicts{}\n\nRegenerate with `cargo run --release -- validate all{}`.\n",
+                if ctx.quick { " (quick sizes)" } else { "" },
+                if ctx.quick { " --quick" } else { "" }
+            )?;
+            if ctx.quick {
+                writeln!(
+                    w,
+                    "At quick sizes (30 000 rods to s = 100) the particle cases are far from the paper's \
+                     250 000 rods to s = 400 and are not expected to meet its tolerances; the exact, \
+                     convergence and ODE–MC cases are.\n"
+                )?;
+            }
+            write_table(w, &all)
+        })?;
+        write_atomic(&ctx.results, "verdicts.json", |w| {
+            serde_json::to_writer_pretty(&mut *w, &all)?;
+            writeln!(w)?;
+            Ok(())
+        })?;
+    }
+    let pass = all.iter().filter(|v| v.pass == Some(true)).count();
+    let fail = all.iter().filter(|v| v.pass == Some(false)).count();
+    println!(
+        "{pass} pass, {fail} fail of {} verdicts; tables in {}",
+        all.len(),
+        ctx.results.display()
+    );
+    Ok(())
+}
