@@ -272,55 +272,48 @@ fn convergence(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
         let (et, em) = (rel(t, finest.1), rel(m0, finest.2));
         series[0].push([b as f64, et.abs().max(1e-9), 0.0]);
         series[1].push([b as f64, em.abs().max(1e-9), 0.0]);
+        // the default grid is judged; the others show the order
         let judged = b == 20;
-        out.push(verdict(
-            "convergence",
-            format!(
-                "diffsed α = 0.55, t at s = {s_end:.0}, B = {b} against B = {}",
-                finest.0
+        let quantities = [
+            (
+                "t",
+                format!("{:.6}", finest.1),
+                format!("{t:.6}"),
+                pct(et),
+                et.abs() <= 0.01,
+                "±1%",
             ),
-            format!("{:.6}", finest.1),
-            format!("{t:.6}"),
-            pct(et),
-            if judged {
-                "±1%".into()
-            } else {
-                "—".to_string()
-            },
-            judged.then_some(et.abs() <= 0.01),
-        ));
-        out.push(verdict(
-            "convergence",
-            format!(
-                "diffsed α = 0.55, M0 at s = {s_end:.0}, B = {b} against B = {}",
-                finest.0
+            (
+                "M0",
+                format!("{:.6e}", finest.2),
+                format!("{m0:.6e}"),
+                pct(em),
+                em.abs() <= 0.01,
+                "±1%",
             ),
-            format!("{:.6e}", finest.2),
-            format!("{m0:.6e}"),
-            pct(em),
-            if judged {
-                "±1%".into()
-            } else {
-                "—".to_string()
-            },
-            judged.then_some(em.abs() <= 0.01),
-        ));
-        out.push(verdict(
-            "convergence",
-            format!(
-                "diffsed α = 0.55, τ at s = {s_end:.0}, B = {b} against B = {}",
-                finest.0
+            (
+                "τ",
+                format!("{:.4}", finest.3),
+                format!("{tau:.4}"),
+                format!("{:+.4}", tau - finest.3),
+                (tau - finest.3).abs() <= 0.02,
+                "±0.02",
             ),
-            format!("{:.4}", finest.3),
-            format!("{tau:.4}"),
-            format!("{:+.4}", tau - finest.3),
-            if judged {
-                "±0.02".into()
-            } else {
-                "—".to_string()
-            },
-            judged.then_some((tau - finest.3).abs() <= 0.02),
-        ));
+        ];
+        for (what, reference, ours, error, ok, tol) in quantities {
+            out.push(verdict(
+                "convergence",
+                format!(
+                    "diffsed α = 0.55, {what} at s = {s_end:.0}, B = {b} against B = {}",
+                    finest.0
+                ),
+                reference,
+                ours,
+                error,
+                if judged { tol } else { "—" },
+                judged.then_some(ok),
+            ));
+        }
     }
     crate::plot::render_figure(
         Figure {
