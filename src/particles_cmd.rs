@@ -135,13 +135,27 @@ struct Control {
 }
 
 impl Plan {
-    fn total_mass(&self) -> f64 {
-        let per_rod = if self.monomer == Monomer::Rosettes {
+    /// The mass of the monomers' mass unit, in rod length: 1 for rods, 3 for
+    /// rosettes (three arms of length L make a rosette of mass L). Moments,
+    /// distributions and s-values count mass in this unit, so that rods and
+    /// rosettes start from the same 1:2 mixture, s0 = 5/3, and rosette
+    /// masses fill the integer bins instead of every third one.
+    fn mass_unit(&self) -> f64 {
+        if self.monomer == Monomer::Rosettes {
             3.0
         } else {
             1.0
-        };
-        per_rod * 1.5 * self.monomers as f64
+        }
+    }
+
+    /// Total mass in monomer units: half the monomers of mass 1, half of 2.
+    fn total_mass(&self) -> f64 {
+        1.5 * self.monomers as f64
+    }
+
+    /// s = M2/M1 of a simulation, in monomer units.
+    fn s(&self, sim: &Simulation) -> f64 {
+        sim.s() / self.mass_unit()
     }
 }
 
@@ -173,7 +187,7 @@ impl RunState {
         let v = sim.volume();
         let mut counts = vec![0.0; grid.len()];
         for c in sim.live() {
-            grid.deposit(c.mass, 1.0, &mut counts);
+            grid.deposit(c.mass / plan.mass_unit(), 1.0, &mut counts);
         }
         counts.iter_mut().for_each(|c| *c /= v);
         let rotations: Vec<_> = (0..sim.clusters()).map(|_| sim.random_rotation()).collect();
@@ -205,7 +219,11 @@ impl RunState {
         self.outputs.push(RunOutput {
             t: sim.t(),
             clusters: sim.clusters(),
-            moments: [sim.clusters() as f64 / v, total / v, sim.s() * total / v],
+            moments: [
+                sim.clusters() as f64 / v,
+                total / v,
+                plan.s(sim) * total / v,
+            ],
             counts,
         });
         self.next += 1;
@@ -224,7 +242,7 @@ impl RunState {
         let mut last_save = Instant::now();
         while !self.finished(plan) {
             if self.sim.step() {
-                while !self.finished(plan) && self.sim.s() >= plan.s_values[self.next] {
+                while !self.finished(plan) && plan.s(&self.sim) >= plan.s_values[self.next] {
                     self.record(plan, grid);
                 }
             }
@@ -244,7 +262,7 @@ impl RunState {
             if elapsed > 1.0 && steps.is_multiple_of(CHECK_EVERY * 4) {
                 ctl.bar.set_message(format!(
                     "run {r}: s = {:.1} of {}  clusters = {}  collisions/s = {:.0}",
-                    self.sim.s(),
+                    plan.s(&self.sim),
                     plan.s_values.last().unwrap(),
                     self.sim.clusters(),
                     self.sim.counters().collisions as f64 / elapsed
@@ -324,7 +342,7 @@ pub fn plan_from(args: &ParticlesArgs) -> anyhow::Result<Plan> {
     };
     let total_mass = plan.total_mass();
     // s of the 1:2 mix: (1·1 + 1·4)/(1 + 2) = 5/3 per unit rod length
-    let s0 = total_mass / (1.5 * plan.monomers as f64) * 5.0 / 3.0;
+    let s0 = 5.0 / 3.0;
     if plan.s_values[0] < s0 {
         return Err(usage(format!(
             "s-value {} is below the initial s = {s0:.4}",
@@ -463,7 +481,7 @@ pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
         return Err(anyhow::Error::new(Interrupted(format!(
             "stopped at s = {:.1} with a checkpoint in {}; continue with: smolsed particles --resume {}",
             done.iter()
-                .map(|(s, _)| s.sim.s())
+                .map(|(s, _)| plan.s(&s.sim))
                 .fold(f64::INFINITY, f64::min),
             ctl.checkpoints.display(),
             dir.display()
@@ -605,6 +623,8 @@ fn write_results(
                 "volume": plan.monomers as f64,
                 "grid": spec,
                 "kernel": { "name": "particles", "alpha": plan.alpha },
+                "mass_unit": plan.mass_unit(),
+                "mass_unit_is": "the rod length per monomer mass unit: moments.csv, distribution.csv and the s-values count mass in monomer units (a rosette of arm length L has mass L), clusters.csv, projections.csv and samples.csv in rod length",
             },
             "resumed": args.resume.is_some(),
             "counters": {

@@ -619,11 +619,56 @@ fn rods_rosettes(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
             Some((v - 2.05).abs() <= 0.1),
         ));
     }
+    for (label, dir) in [("rods", &rods), ("rosettes", &ros)] {
+        let e = json(&dir.join("exponents.json"))?;
+        let (tau, err) = (
+            e["tau"].as_f64().unwrap_or(f64::NAN),
+            e["tau_err"].as_f64().unwrap_or(f64::NAN),
+        );
+        out.push(verdict(
+            "rods-rosettes",
+            format!("α = 0.5 {label}: τ at s = 400 (monomer mass units)"),
+            "paper 1.6 ± 0.1",
+            format!("{tau:.3} ± {err:.3}"),
+            format!("{:+.3}", tau - 1.6),
+            "±0.1".to_string(),
+            Some((tau - 1.6).abs() <= 0.1),
+        ));
+    }
+    // the asymptotics: local d_f at the largest well-sampled masses, where
+    // the monomers' own shapes (a rosette is three-dimensional at m = 3)
+    // no longer show
+    let local = |d: &Path| -> anyhow::Result<(f64, f64)> {
+        let rows = read_columns(&d.join("fractal.csv"), &["m", "df", "df_err"], &[])?;
+        let (mut sw, mut swx) = (0.0, 0.0);
+        for r in rows
+            .iter()
+            .filter(|r| r[0] >= 200.0 && r[0] <= 1000.0 && r[2] > 0.0)
+        {
+            sw += 1.0 / (r[2] * r[2]);
+            swx += r[1] / (r[2] * r[2]);
+        }
+        Ok((swx / sw, sw.sqrt().recip()))
+    };
+    let (lr, ls) = (local(&rods)?, local(&ros)?);
+    let (ld, lsig) = (lr.0 - ls.0, (lr.1 * lr.1 + ls.1 * ls.1).sqrt());
+    out.push(verdict(
+        "rods-rosettes",
+        format!(
+            "α = 0.5: the same asymptotic d_f — local d_f over m ∈ [200, 1000]: rods {:.3}, rosettes {:.3}",
+            lr.0, ls.0
+        ),
+        "difference 0",
+        format!("{ld:+.3} ± {lsig:.3}"),
+        format!("{:.1} σ", ld.abs() / lsig),
+        "±0.1".to_string(),
+        Some(ld.abs() <= 0.1),
+    ));
     let diff = r.0 - s.0;
     let sigma = (r.1 * r.1 + s.1 * s.1).sqrt();
     out.push(verdict(
         "rods-rosettes",
-        "α = 0.5: rods and rosettes reach the same d_f",
+        "α = 0.5: rods and rosettes, d_f fitted over m ∈ [30, 3000]",
         "difference 0",
         format!("{diff:+.3} ± {sigma:.3}"),
         format!("{:.1} σ", diff.abs() / sigma),

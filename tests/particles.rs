@@ -202,3 +202,54 @@ fn resume_refuses_what_it_cannot_continue() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn rosettes_count_mass_in_monomer_units() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &[
+            "particles",
+            "--monomer",
+            "rosettes",
+            "--monomers",
+            "6000",
+            "--s-values",
+            "4,8",
+            "--out",
+            "r",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("r/run.json")).unwrap())
+            .unwrap();
+    assert_eq!(meta["parameters"]["mass_unit"], 3.0);
+    // M1 = 1.5 per unit volume (half of mass 1, half of mass 2), as for rods
+    let moments = std::fs::read_to_string(tmp.path().join("r/moments.csv")).unwrap();
+    let first: Vec<f64> = moments
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!((first[2] - 1.5).abs() < 1e-12, "M1 = {}", first[2]);
+    // every integer bin 1 … 6 is occupied at s = 4: no comb of threes
+    let dist = std::fs::read_to_string(tmp.path().join("r/distribution.csv")).unwrap();
+    let t0 = first[0];
+    for m in 1..=6 {
+        let count: f64 = dist
+            .lines()
+            .skip(1)
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.parse::<f64>().unwrap())
+                    .collect::<Vec<_>>()
+            })
+            .find(|r| (r[0] - t0).abs() < 1e-9 * t0 && (r[4] - m as f64).abs() < 1e-9)
+            .map(|r| r[5])
+            .unwrap();
+        assert!(count > 0.0, "no clusters of mass {m}");
+    }
+}
