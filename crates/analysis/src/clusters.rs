@@ -34,20 +34,19 @@ pub struct MassBin {
     pub n: usize,
 }
 
-/// Bins records by mass in factor-`factor` bins starting at the smallest
-/// mass (empty bins are left out).
-pub fn bin_by_mass(records: &[ClusterRecord], factor: f64) -> Vec<MassBin> {
-    assert!(factor > 1.0);
-    let valid: Vec<&ClusterRecord> = records
-        .iter()
-        .filter(|r| r.mass > 0.0 && r.rg > 0.0)
-        .collect();
-    let Some(m0) = valid.iter().map(|r| r.mass).reduce(f64::min) else {
-        return Vec::new();
-    };
-    let mut sums: std::collections::BTreeMap<i64, (f64, f64, f64, usize)> = Default::default();
-    for r in valid {
-        let k = ((r.mass / m0).ln() / factor.ln() + 1e-9).floor() as i64;
+/// Per-bin sums (Σ ln m, Σ ln R_g, Σ ln² R_g, n) keyed by the bin index
+/// ⌊log_factor(m/m0)⌋.
+type BinSums = std::collections::BTreeMap<i64, (f64, f64, f64, usize)>;
+
+fn valid(r: &ClusterRecord) -> bool {
+    r.mass > 0.0 && r.rg > 0.0
+}
+
+fn bin_sums<'a>(records: impl Iterator<Item = &'a ClusterRecord>, m0: f64, factor: f64) -> BinSums {
+    let mut sums = BinSums::new();
+    let ln_factor = factor.ln();
+    for r in records.filter(|r| valid(r)) {
+        let k = ((r.mass / m0).ln() / ln_factor + 1e-9).floor() as i64;
         let e = sums.entry(k).or_insert((0.0, 0.0, 0.0, 0));
         let lr = r.rg.ln();
         e.0 += r.mass.ln();
@@ -55,8 +54,12 @@ pub fn bin_by_mass(records: &[ClusterRecord], factor: f64) -> Vec<MassBin> {
         e.2 += lr * lr;
         e.3 += 1;
     }
-    sums.into_iter()
-        .map(|(k, (sm, s1, s2, n))| {
+    sums
+}
+
+fn bins_from(sums: &BinSums, m0: f64, factor: f64) -> Vec<MassBin> {
+    sums.iter()
+        .map(|(&k, &(sm, s1, s2, n))| {
             let nf = n as f64;
             let mean = s1 / nf;
             let var = if n > 1 {
@@ -74,6 +77,24 @@ pub fn bin_by_mass(records: &[ClusterRecord], factor: f64) -> Vec<MassBin> {
             }
         })
         .collect()
+}
+
+fn smallest_mass(records: &[ClusterRecord]) -> Option<f64> {
+    records
+        .iter()
+        .filter(|r| valid(r))
+        .map(|r| r.mass)
+        .reduce(f64::min)
+}
+
+/// Bins records by mass in factor-`factor` bins starting at the smallest
+/// mass (empty bins are left out).
+pub fn bin_by_mass(records: &[ClusterRecord], factor: f64) -> Vec<MassBin> {
+    assert!(factor > 1.0);
+    let Some(m0) = smallest_mass(records) else {
+        return Vec::new();
+    };
+    bins_from(&bin_sums(records.iter(), m0, factor), m0, factor)
 }
 
 /// The local fractal dimension between neighbouring mass bins.
@@ -169,15 +190,52 @@ pub fn fit_df(
             bootstrap: false,
         });
     }
+    // each run's bin sums once; a resample adds the sums of the runs it
+    // draws (binned from the smallest mass of the resample, as bin_by_mass
+    // would, which is the smallest overall unless no drawn run holds it)
+    let per_run: Vec<(f64, Vec<ClusterRecord>)> = runs
+        .iter()
+        .map(|&run| {
+            let own: Vec<ClusterRecord> =
+                records.iter().filter(|r| r.run == run).cloned().collect();
+            (smallest_mass(&own).unwrap_or(f64::INFINITY), own)
+        })
+        .collect();
+    let m0 = smallest_mass(records).unwrap_or(1.0);
+    let sums: Vec<BinSums> = per_run
+        .iter()
+        .map(|(_, own)| bin_sums(own.iter(), m0, 2.0))
+        .collect();
     let mut rng = SplitMix64(0x5eed_d1f5);
     let mut values = Vec::with_capacity(resamples);
     for _ in 0..resamples {
-        let mut sample = Vec::with_capacity(records.len());
-        for _ in 0..runs.len() {
-            let pick = runs[(rng.next() % runs.len() as u64) as usize];
-            sample.extend(records.iter().filter(|r| r.run == pick));
-        }
-        if let Some((d, _, _)) = fit_bins(&bin_by_mass(&sample, 2.0), window) {
+        let picks: Vec<usize> = (0..runs.len())
+            .map(|_| (rng.next() % runs.len() as u64) as usize)
+            .collect();
+        let sample_m0 = picks
+            .iter()
+            .map(|&p| per_run[p].0)
+            .fold(f64::INFINITY, f64::min);
+        let bins = if sample_m0 == m0 {
+            let mut total = BinSums::new();
+            for &p in &picks {
+                for (&k, &(a, b, c, n)) in &sums[p] {
+                    let e = total.entry(k).or_insert((0.0, 0.0, 0.0, 0));
+                    e.0 += a;
+                    e.1 += b;
+                    e.2 += c;
+                    e.3 += n;
+                }
+            }
+            bins_from(&total, m0, 2.0)
+        } else {
+            let sample: Vec<ClusterRecord> = picks
+                .iter()
+                .flat_map(|&p| per_run[p].1.iter().cloned())
+                .collect();
+            bin_by_mass(&sample, 2.0)
+        };
+        if let Some((d, _, _)) = fit_bins(&bins, window) {
             values.push(d);
         }
     }
