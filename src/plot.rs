@@ -772,6 +772,10 @@ pub(crate) fn render_figure(fig: Figure, dir: &Path) -> anyhow::Result<String> {
     render(fig, dir)
 }
 
+fn render_all(figs: Vec<Figure>, out: &Path) -> anyhow::Result<Vec<String>> {
+    figs.into_iter().map(|f| render_figure(f, out)).collect()
+}
+
 /// Draws every figure the directory has the data for.
 pub fn plot(args: PlotArgs) -> anyhow::Result<()> {
     let dir = &args.dir;
@@ -786,7 +790,8 @@ pub fn plot(args: PlotArgs) -> anyhow::Result<()> {
             )));
         }
     }
-    let figs = if dir.join("scan.json").is_file() {
+    let is_scan = dir.join("scan.json").is_file();
+    let figs = if is_scan {
         scan_figures(dir)?
     } else if dir.join("run.json").is_file() {
         run_figures(dir, &args.with)?
@@ -796,13 +801,18 @@ pub fn plot(args: PlotArgs) -> anyhow::Result<()> {
             dir.display()
         )));
     };
-    // the font is embedded; registering it twice (in tests) is harmless
-    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     let out = dir.join("figures");
-    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let mut names = Vec::new();
-    for f in figs {
-        names.push(render(f, &out)?);
+    let names = render_all(figs, &out)?;
+    if is_scan {
+        // every complete point gets its own run figures too, so one scan and
+        // one plot give figures 2, 3, 4, 6 and 7
+        let scan = read_json(&dir.join("scan.json"))?;
+        for point in scan["points"].as_array().into_iter().flatten() {
+            let p = dir.join(point.as_str().unwrap_or_default());
+            if p.join("point.json").is_file() {
+                render_all(run_figures(&p, &args.with)?, &p.join("figures"))?;
+            }
+        }
     }
     println!(
         "wrote {} figures (PNG, SVG and CSV) in {}: {}",

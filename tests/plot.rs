@@ -93,6 +93,10 @@ fn run_and_scan_directories_get_their_figures() {
         tau.lines().filter(|l| l.starts_with("mc: fitted")).count(),
         2
     );
+    // and every point of the scan its own run figures
+    for point in ["alpha-0.550", "alpha-0.600"] {
+        assert_figure(&p.join("sc").join(point), "phi_collapse");
+    }
 }
 
 #[test]
