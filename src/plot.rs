@@ -211,6 +211,17 @@ fn tick(v: &f64) -> String {
     }
 }
 
+/// A log axis labels only mantissas 1, 2 and 5, so the labels of a short
+/// log range do not run into each other.
+fn log_tick(v: &f64) -> String {
+    let m = v.abs() / 10f64.powf(v.abs().log10().floor());
+    if [1.0, 2.0, 5.0].iter().any(|k| (m - k).abs() < 1e-6) {
+        tick(v)
+    } else {
+        String::new()
+    }
+}
+
 fn draw_in<'a, DB, X, Y>(
     mut chart: ChartContext<'a, DB, Cartesian2d<X, Y>>,
     fig: &Figure,
@@ -224,8 +235,8 @@ where
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e:?}");
     chart
         .configure_mesh()
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
+        .x_label_formatter(if fig.log_x { &log_tick } else { &tick })
+        .y_label_formatter(if fig.log_y { &log_tick } else { &tick })
         .x_desc(&fig.x_label)
         .y_desc(&fig.y_label)
         .label_style(("sans-serif", 16))
