@@ -106,6 +106,41 @@ fn verdict(
     }
 }
 
+/// A value and its error from a run's `exponents.json` (`key`, `key_err`).
+fn measured(dir: &Path, key: &str) -> anyhow::Result<(f64, f64)> {
+    let e = json(&dir.join("exponents.json"))?;
+    let get = |k: &str| e[k].as_f64().unwrap_or(f64::NAN);
+    Ok((get(key), get(&format!("{key}_err"))))
+}
+
+/// Ours `(value, error)` against the paper's `value ± tolerance`.
+fn against_paper(case: &str, claim: String, paper: (f64, f64), ours: (f64, f64)) -> Verdict {
+    let d = ours.0 - paper.0;
+    verdict(
+        case,
+        claim,
+        format!("paper {} ± {}", paper.0, paper.1),
+        format!("{:.3} ± {:.3}", ours.0, ours.1),
+        format!("{d:+.3}"),
+        format!("±{}", paper.1),
+        Some(d.abs() <= paper.1),
+    )
+}
+
+/// Two measurements `(value, error)` that should agree within `tol`.
+fn same(case: &str, claim: String, a: (f64, f64), b: (f64, f64), tol: f64) -> Verdict {
+    let (d, sigma) = (a.0 - b.0, a.1.hypot(b.1));
+    verdict(
+        case,
+        claim,
+        "difference 0",
+        format!("{d:+.3} ± {sigma:.3}"),
+        format!("{:.1} σ", d.abs() / sigma),
+        format!("±{tol}"),
+        Some(d.abs() <= tol),
+    )
+}
+
 fn json(path: &Path) -> anyhow::Result<serde_json::Value> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
@@ -516,14 +551,11 @@ fn tau_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     let scan = particle_scan(ctx)?;
     for r in summary_rows(&scan)? {
         if (r[0] - 0.55).abs() < 1e-9 {
-            out.push(verdict(
+            out.push(against_paper(
                 "tau-alpha",
-                "particles α = 0.55: τ of φ ~ x^−τ at the last s-value",
-                "paper 1.6 ± 0.1",
-                format!("{:.3} ± {:.3}", r[3], r[4]),
-                format!("{:+.3}", r[3] - 1.6),
-                "±0.1".to_string(),
-                Some((r[3] - 1.6).abs() <= 0.1),
+                "particles α = 0.55: τ of φ ~ x^−τ at the last s-value".into(),
+                (1.6, 0.1),
+                (r[3], r[4]),
             ));
         }
     }
@@ -548,18 +580,15 @@ fn tau_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     .collect();
     crate::scan_cmd::scan(crate::scan_cmd::ScanArgs { args })?;
     for r in summary_rows(&dir)? {
-        out.push(verdict(
+        out.push(against_paper(
             "tau-alpha",
             format!(
-                "mean-field ODE α = {}: τ at s = {}",
+                "mean-field ODE α = {}: τ at s = {} (the paper's τ is from its particles)",
                 r[0],
                 s.rsplit(',').next().unwrap_or("")
             ),
-            "paper (particles) 1.6 ± 0.1",
-            format!("{:.3} ± {:.3}", r[3], r[4]),
-            format!("{:+.3}", r[3] - 1.6),
-            "±0.1".to_string(),
-            Some((r[3] - 1.6).abs() <= 0.1),
+            (1.6, 0.1),
+            (r[3], r[4]),
         ));
     }
     plot(&dir, &[])?;
@@ -575,19 +604,11 @@ fn aspect(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     keep_figures(&rods, res, &["aspect_ratio"])?;
     let mut out = Vec::new();
     for (label, dir) in [("rods", &rods), ("rosettes", &ros)] {
-        let e = json(&dir.join("exponents.json"))?;
-        let (a, err) = (
-            e["aspect_ratio"].as_f64().unwrap_or(f64::NAN),
-            e["aspect_ratio_err"].as_f64().unwrap_or(f64::NAN),
-        );
-        out.push(verdict(
+        out.push(against_paper(
             "aspect",
             format!("α = 0.5 {label}: D_w/D for D ≥ 5"),
-            "paper 0.65 ± 0.05",
-            format!("{a:.3} ± {err:.3}"),
-            format!("{:+.3}", a - 0.65),
-            "±0.05".to_string(),
-            Some((a - 0.65).abs() <= 0.05),
+            (0.65, 0.05),
+            measured(dir, "aspect_ratio")?,
         ));
     }
     Ok(out)
@@ -599,40 +620,20 @@ fn rods_rosettes(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     let ros = rosettes(ctx)?;
     plot(&ros, &[])?;
     keep_figures(&ros, res, &["rg_mass", "local_df"])?;
-    let df = |d: &Path| -> anyhow::Result<(f64, f64)> {
-        let e = json(&d.join("exponents.json"))?;
-        Ok((
-            e["df"].as_f64().unwrap_or(f64::NAN),
-            e["df_err"].as_f64().unwrap_or(f64::NAN),
-        ))
-    };
-    let (r, s) = (df(&rods)?, df(&ros)?);
+    let (r, s) = (measured(&rods, "df")?, measured(&ros, "df")?);
     let mut out = Vec::new();
-    for (label, (v, e)) in [("rods", r), ("rosettes", s)] {
-        out.push(verdict(
+    for (label, dir) in [("rods", &rods), ("rosettes", &ros)] {
+        out.push(against_paper(
             "rods-rosettes",
             format!("α = 0.5 {label}: d_f"),
-            "paper 2.05 ± 0.1",
-            format!("{v:.3} ± {e:.3}"),
-            format!("{:+.3}", v - 2.05),
-            "±0.1".to_string(),
-            Some((v - 2.05).abs() <= 0.1),
+            (2.05, 0.1),
+            measured(dir, "df")?,
         ));
-    }
-    for (label, dir) in [("rods", &rods), ("rosettes", &ros)] {
-        let e = json(&dir.join("exponents.json"))?;
-        let (tau, err) = (
-            e["tau"].as_f64().unwrap_or(f64::NAN),
-            e["tau_err"].as_f64().unwrap_or(f64::NAN),
-        );
-        out.push(verdict(
+        out.push(against_paper(
             "rods-rosettes",
             format!("α = 0.5 {label}: τ at s = 400 (monomer mass units)"),
-            "paper 1.6 ± 0.1",
-            format!("{tau:.3} ± {err:.3}"),
-            format!("{:+.3}", tau - 1.6),
-            "±0.1".to_string(),
-            Some((tau - 1.6).abs() <= 0.1),
+            (1.6, 0.1),
+            measured(dir, "tau")?,
         ));
     }
     // the asymptotics: local d_f at the largest well-sampled masses, where
@@ -651,29 +652,22 @@ fn rods_rosettes(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
         Ok((swx / sw, sw.sqrt().recip()))
     };
     let (lr, ls) = (local(&rods)?, local(&ros)?);
-    let (ld, lsig) = (lr.0 - ls.0, (lr.1 * lr.1 + ls.1 * ls.1).sqrt());
-    out.push(verdict(
+    out.push(same(
         "rods-rosettes",
         format!(
             "α = 0.5: the same asymptotic d_f — local d_f over m ∈ [200, 1000]: rods {:.3}, rosettes {:.3}",
             lr.0, ls.0
         ),
-        "difference 0",
-        format!("{ld:+.3} ± {lsig:.3}"),
-        format!("{:.1} σ", ld.abs() / lsig),
-        "±0.1".to_string(),
-        Some(ld.abs() <= 0.1),
+        lr,
+        ls,
+        0.1,
     ));
-    let diff = r.0 - s.0;
-    let sigma = (r.1 * r.1 + s.1 * s.1).sqrt();
-    out.push(verdict(
+    out.push(same(
         "rods-rosettes",
-        "α = 0.5: rods and rosettes, d_f fitted over m ∈ [30, 3000]",
-        "difference 0",
-        format!("{diff:+.3} ± {sigma:.3}"),
-        format!("{:.1} σ", diff.abs() / sigma),
-        "±0.1".to_string(),
-        Some(diff.abs() <= 0.1),
+        "α = 0.5: rods and rosettes, d_f fitted over m ∈ [30, 3000]".into(),
+        r,
+        s,
+        0.1,
     ));
     Ok(out)
 }
