@@ -679,7 +679,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
         }
         figs.push(Figure {
             name: "engines_phi".into(),
-            title: "Engines side by side: φ(x)".into(),
+            title: "φ(x) of each run at its last output".into(),
             x_label: "x = m / s".into(),
             y_label: "φ(x)".into(),
             log_x: true,
@@ -688,7 +688,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
         });
         figs.push(Figure {
             name: "engines_growth".into(),
-            title: "Engines side by side: s(t)".into(),
+            title: "Growth s(t) of each run".into(),
             x_label: "t (units of 1/n₀)".into(),
             y_label: "s = M₂ / M₁".into(),
             log_x: true,

@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 /// Flags of `smolsed validate`.
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
-    /// A case (exact, ode-vs-mc, convergence, df-alpha, tau-alpha, aspect, rods-rosettes, appendix) or all.
+    /// A case (exact, convergence, ode-vs-mc, df-alpha, tau-alpha, phi-shape, aspect, rods-rosettes, appendix) or all.
     #[arg(default_value = "all")]
     pub name: String,
     /// Reduced sizes (what CI runs, about a minute for all cases).
@@ -38,12 +38,13 @@ pub struct ValidateArgs {
 }
 
 /// The cases, in the order `all` runs them.
-pub const CASES: [&str; 8] = [
+pub const CASES: [&str; 9] = [
     "exact",
     "convergence",
     "ode-vs-mc",
     "df-alpha",
     "tau-alpha",
+    "phi-shape",
     "aspect",
     "rods-rosettes",
     "appendix",
@@ -177,6 +178,16 @@ fn keep_figures(from: &Path, to: &Path, names: &[&str]) -> anyhow::Result<()> {
             std::fs::copy(from.join("figures").join(&f), dst.join(&f))
                 .with_context(|| format!("no figure {f} in {}", from.display()))?;
         }
+    }
+    Ok(())
+}
+
+/// Copies `figures/NAME.*` of a directory into the case's results as `NEW.*`.
+fn keep_figure_as(from: &Path, name: &str, to: &Path, new: &str) -> anyhow::Result<()> {
+    for ext in ["png", "svg", "csv"] {
+        let src = from.join("figures").join(format!("{name}.{ext}"));
+        std::fs::copy(&src, to.join("figures").join(format!("{new}.{ext}")))
+            .with_context(|| format!("no figure {}", src.display()))?;
     }
     Ok(())
 }
@@ -548,51 +559,108 @@ fn df_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
 /// α = 0.55, against the paper's 1.6 ± 0.1.
 fn tau_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     let mut out = Vec::new();
-    let scan = particle_scan(ctx)?;
-    for r in summary_rows(&scan)? {
-        if (r[0] - 0.55).abs() < 1e-9 {
+    let particles = particle_scan(ctx)?;
+    let s_last = |scan: &Path| -> anyhow::Result<String> {
+        let j = json(&scan.join("scan.json"))?;
+        let args: Vec<String> = serde_json::from_value(j["engine_args"].clone())?;
+        Ok(args
+            .iter()
+            .position(|a| a == "--s-values")
+            .and_then(|k| args.get(k + 1))
+            .and_then(|v| v.rsplit(',').next())
+            .unwrap_or("400")
+            .to_string())
+    };
+    for (engine, scan) in [
+        ("particles", particles.clone()),
+        ("mean-field ODE", ode_scan(ctx)?),
+    ] {
+        let last = s_last(&scan)?;
+        for r in summary_rows(&scan)?.iter().filter(|r| r[0] >= 0.5 - 1e-9) {
             out.push(against_paper(
                 "tau-alpha",
-                "particles α = 0.55: τ of φ ~ x^−τ at the last s-value".into(),
+                format!("{engine} α = {}: τ of φ ~ x^−τ at s = {last}", r[0]),
                 (1.6, 0.1),
                 (r[3], r[4]),
             ));
         }
     }
-    let dir = ctx.fresh("tau-ode-scan")?;
+    let ode = ode_scan(ctx)?;
+    plot(&ode, &[])?;
+    keep_figures(&ode, res, &["tau_alpha"])?;
+    plot(&particles, &[])?;
+    keep_figure_as(&particles, "tau_alpha", res, "tau_alpha_particles")?;
+    Ok(out)
+}
+
+/// The mean-field ODE over α (self-consistent d_f; α = ½ has a zero kernel
+/// and is left out), shared by the τ and φ-shape cases.
+fn ode_scan(ctx: &Ctx) -> anyhow::Result<PathBuf> {
+    let dir = ctx.work_dir("ode-scan");
     let s = if ctx.quick {
         "100,1000,10000"
     } else {
         "100,300,1000,3000,10000,30000,100000"
     };
-    let args = [
+    let mut args: Vec<String> = [
         "--engine",
         "ode",
         "--alpha",
-        "0.55:0.65:0.05",
+        "0.40,0.45,0.55,0.60,0.65",
         "--s-values",
         s,
-        "--out",
     ]
     .map(String::from)
-    .into_iter()
-    .chain([dir.display().to_string()])
-    .collect();
+    .to_vec();
+    args.extend(["--out".into(), dir.display().to_string()]);
+    std::fs::create_dir_all(&ctx.work)?;
     crate::scan_cmd::scan(crate::scan_cmd::ScanArgs { args })?;
-    for r in summary_rows(&dir)? {
-        out.push(against_paper(
-            "tau-alpha",
-            format!(
-                "mean-field ODE α = {}: τ at s = {} (the paper's τ is from its particles)",
-                r[0],
-                s.rsplit(',').next().unwrap_or("")
-            ),
-            (1.6, 0.1),
-            (r[3], r[4]),
-        ));
+    Ok(dir)
+}
+
+/// The small-x shape of φ: bell-shaped for α < ½, diverging as x^−τ for
+/// α ≥ ½ (paper §IV, after eq. 12), in the ODE and in the particles.
+fn phi_shape(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+    let mut out = Vec::new();
+    for (engine, scan, figure) in [
+        ("mean-field ODE", ode_scan(ctx)?, "phi_shape_ode"),
+        ("particles", particle_scan(ctx)?, "phi_shape_particles"),
+    ] {
+        let meta = json(&scan.join("scan.json"))?;
+        // φ of every point at its last s, side by side
+        let points: Vec<PathBuf> = meta["points"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|p| scan.join(p.as_str().unwrap_or_default()))
+            .collect();
+        plot(&points[0], &points[1..])?;
+        keep_figure_as(&points[0], "engines_phi", res, figure)?;
+        for point in meta["points"].as_array().into_iter().flatten() {
+            let p = json(
+                &scan
+                    .join(point.as_str().unwrap_or_default())
+                    .join("point.json"),
+            )?;
+            let alpha = p["alpha"].as_f64().unwrap_or(f64::NAN);
+            let shape = p["small_x_shape"].as_str().unwrap_or("none");
+            let expected = if alpha < 0.5 { "bell" } else { "power-law" };
+            out.push(verdict(
+                "phi-shape",
+                format!("{engine} α = {alpha}: small-x shape of φ"),
+                format!("paper: {expected}"),
+                format!("{shape} (τ = {:.2})", p["tau"].as_f64().unwrap_or(f64::NAN)),
+                if shape == expected {
+                    "—"
+                } else {
+                    "other shape"
+                }
+                .to_string(),
+                "same shape".to_string(),
+                Some(shape == expected),
+            ));
+        }
     }
-    plot(&dir, &[])?;
-    keep_figures(&dir, res, &["tau_alpha"])?;
     Ok(out)
 }
 
@@ -808,6 +876,7 @@ pub fn validate(args: ValidateArgs) -> anyhow::Result<()> {
             "ode-vs-mc" => ode_vs_mc(&ctx, &res),
             "df-alpha" => df_alpha(&ctx, &res),
             "tau-alpha" => tau_alpha(&ctx, &res),
+            "phi-shape" => phi_shape(&ctx, &res),
             "aspect" => aspect(&ctx, &res),
             "rods-rosettes" => rods_rosettes(&ctx, &res),
             _ => appendix(&ctx, &res),

@@ -25,6 +25,7 @@ fn quick_validation_writes_every_verdict() {
         "ode-vs-mc",
         "df-alpha",
         "tau-alpha",
+        "phi-shape",
         "aspect",
         "rods-rosettes",
         "appendix",
