@@ -39,6 +39,7 @@ enum Command {
     /// Fit the scaling function, tau, the tail and the growth law of a run directory.
     Analyze(analyze::AnalyzeArgs),
     /// Run one engine over a grid of alpha (and d_f, bins per decade) and summarise every point.
+    #[command(disable_help_flag = true)]
     Scan(scan_cmd::ScanArgs),
     /// Draw the paper's figures (PNG, SVG and CSV) from a run or scan directory into DIR/figures.
     Plot(plot::PlotArgs),
@@ -81,6 +82,24 @@ pub fn usage(msg: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(UsageError(msg.into()))
 }
 
+/// A clap error as one line: the message and what it lists (the missing
+/// arguments, say), without the usage block.
+pub fn clap_one_line(e: &clap::Error) -> String {
+    let text = e.to_string();
+    let parts: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    let line = parts.join(" ");
+    if line.is_empty() {
+        "invalid arguments".into()
+    } else {
+        line
+    }
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -91,9 +110,7 @@ fn main() -> ExitCode {
                 return ExitCode::SUCCESS;
             }
             // one line, as for every other input error
-            let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            eprintln!("{} (see smolsed --help)", first.trim_end());
+            eprintln!("{} (see smolsed --help)", clap_one_line(&e));
             return ExitCode::from(2);
         }
     };

@@ -254,13 +254,9 @@ enum Job {
 
 fn parse_engine(engine: &str, flags: &[String]) -> anyhow::Result<Job> {
     let one_line = |e: clap::Error| {
-        let text = e.to_string();
         usage(format!(
             "engine flag: {}",
-            text.lines()
-                .next()
-                .unwrap_or("invalid")
-                .trim_start_matches("error: ")
+            crate::clap_one_line(&e).trim_start_matches("error: ")
         ))
     };
     Ok(match engine {
@@ -285,11 +281,8 @@ pub fn scan(args: ScanArgs) -> anyhow::Result<()> {
             return Ok(());
         }
         Err(e) => {
-            let text = e.to_string();
             return Err(usage(
-                text.lines()
-                    .next()
-                    .unwrap_or("invalid arguments")
+                crate::clap_one_line(&e)
                     .trim_start_matches("error: ")
                     .to_string(),
             ));

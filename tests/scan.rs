@@ -119,6 +119,10 @@ fn scan_bad_input_gets_one_line_exit_2() {
             "--df",
         ),
         (vec!["--alpha", "0.5", "--tau-window", "3"], "tau-window"),
+        (
+            vec!["--engine", "ode"],
+            "required arguments were not provided: --alpha",
+        ),
     ] {
         let mut full = vec!["scan"];
         full.extend(args.iter().copied());
@@ -129,5 +133,23 @@ fn scan_bad_input_gets_one_line_exit_2() {
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
         assert!(!tmp.path().join("never").exists(), "{args:?} wrote output");
+    }
+}
+
+#[test]
+fn scan_help_lists_the_scan_flags() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(tmp.path(), &["scan", "--help"]);
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    for flag in [
+        "--engine",
+        "--alpha",
+        "--df",
+        "--bins-per-decade",
+        "--shard",
+        "--out",
+    ] {
+        assert!(help.contains(flag), "scan --help does not list {flag}");
     }
 }
