@@ -3,7 +3,6 @@
 use crate::config::{CommonConfig, RunArgs};
 use crate::output::{check_out_dir, prepare_run_dir, write_atomic, write_ensemble_tables};
 use crate::usage;
-use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use smolsed_kernel::{Kernel, MassGrid, Outputs};
 use smolsed_mc::{EnsembleOptions, McError, StopReason, run_ensemble};
@@ -77,8 +76,7 @@ pub fn mc(args: RunArgs) -> anyhow::Result<()> {
     let grid = MassGrid::new(cfg.grid, total_mass).map_err(|e| usage(e.to_string()))?;
     let kernel: Arc<dyn Kernel> = Arc::new(cfg.kernel);
 
-    let bar = ProgressBar::new_spinner();
-    bar.set_style(ProgressStyle::with_template("{spinner} {elapsed} {msg}").unwrap());
+    let bar = crate::output::spinner();
     let started = std::time::Instant::now();
     let progress = |r: usize, p: &smolsed_mc::Process| {
         if started.elapsed().as_secs_f64() > 1.0 {

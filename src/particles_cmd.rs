@@ -13,7 +13,7 @@ use crate::output::{check_out_dir, prepare_run_dir, write_atomic, write_ensemble
 use crate::{Interrupted, usage};
 use anyhow::Context;
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use rand::SeedableRng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -441,8 +441,7 @@ pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
     // per process, so a failure to install it (in tests) is not fatal
     let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed));
 
-    let bar = ProgressBar::new_spinner();
-    bar.set_style(ProgressStyle::with_template("{spinner} {elapsed} {msg}").unwrap());
+    let bar = crate::output::spinner();
     let started = Instant::now();
     let ctl = Control {
         checkpoints: dir.join("checkpoint"),

@@ -2,7 +2,6 @@
 
 use crate::config::{RunArgs, RunConfig};
 use crate::output::{check_out_dir, prepare_run_dir, write_atomic};
-use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use smolsed_kernel::Kernel;
 use smolsed_ode::{Solution, solve_from_init};
@@ -27,8 +26,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     check_out_dir(cfg.out.as_deref(), cfg.force)?;
 
     let kernel: Arc<dyn Kernel> = Arc::new(cfg.kernel);
-    let bar = ProgressBar::new_spinner();
-    bar.set_style(ProgressStyle::with_template("{spinner} {elapsed} {msg}").unwrap());
+    let bar = crate::output::spinner();
     let mut last_tick = std::time::Instant::now();
     let solution = solve_from_init(
         cfg.grid,
