@@ -429,8 +429,13 @@ fn ode_vs_mc(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     }
     analyse(&o, None, None)?;
     analyse(&m, None, None)?;
-    plot(&o, &[m])?;
+    plot(&o, std::slice::from_ref(&m))?;
     keep_figures(&o, res, &["engines_phi", "engines_growth"])?;
+    // the three engines' φ at α = 0.55 (the particles' time unit differs
+    // from the kernel's by the constants eq. 7 leaves out, so only φ)
+    let particles = particle_scan(ctx)?.join("alpha-0.550");
+    plot(&o, &[m, particles])?;
+    keep_figure_as(&o, "engines_phi", res, "three_engines_phi")?;
     Ok(out)
 }
 
