@@ -469,7 +469,18 @@ pub fn particles(mut args: ParticlesArgs) -> anyhow::Result<()> {
     ctl.bar.finish_and_clear();
     let mut done = Vec::with_capacity(plan.runs);
     for a in advanced {
-        done.push(a?);
+        match a {
+            Ok(d) => done.push(d),
+            Err(e) => {
+                // a failed fresh run leaves nothing behind: its checkpoint,
+                // and the directory if the run made it and it is now empty
+                if args.resume.is_none() {
+                    let _ = std::fs::remove_dir_all(&ctl.checkpoints);
+                    let _ = std::fs::remove_dir(&dir);
+                }
+                return Err(e);
+            }
+        }
     }
     if done.iter().any(|(_, finished)| !finished) {
         for (r, (state, finished)) in done.iter().enumerate() {
