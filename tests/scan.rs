@@ -153,3 +153,49 @@ fn scan_help_lists_the_scan_flags() {
         assert!(help.contains(flag), "scan --help does not list {flag}");
     }
 }
+
+#[test]
+fn df_and_bins_per_decade_are_swept_too() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &[
+            "scan",
+            "--alpha",
+            "0.6",
+            "--df",
+            "2.2,2.4",
+            "--bins-per-decade",
+            "10,20",
+            "--out",
+            "map",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Vec<Vec<String>> = std::fs::read_to_string(tmp.path().join("map/summary.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    let got: Vec<(&str, &str, &str)> = rows
+        .iter()
+        .map(|r| (r[0].as_str(), r[2].as_str(), r[4].as_str()))
+        .collect();
+    assert_eq!(
+        got,
+        [
+            ("alpha-0.600-df-2.200-b10", "2.2", "10"),
+            ("alpha-0.600-df-2.200-b20", "2.2", "20"),
+            ("alpha-0.600-df-2.400-b10", "2.4", "10"),
+            ("alpha-0.600-df-2.400-b20", "2.4", "20"),
+        ]
+    );
+    // each point ran with its own d_f and grid
+    let meta: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("map/alpha-0.600-df-2.400-b10/run.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(meta["parameters"]["kernel"]["df"], 2.4);
+    assert_eq!(meta["parameters"]["grid"]["bins_per_decade"], 10);
+}
