@@ -412,12 +412,26 @@ fn open_scan_dir(dir: &Path, scan: &Scan) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    check_out_dir(Some(dir), false)?;
+    refuse_taken(dir, "holds no scan")?;
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     write_atomic(dir, "scan.json", |w| {
         serde_json::to_writer_pretty(&mut *w, scan)?;
         writeln!(w)?;
         Ok(())
+    })
+}
+
+/// Scans and merges never overwrite (there is no `--force` for them): a
+/// directory that exists must be empty.
+fn refuse_taken(dir: &Path, why: &str) -> anyhow::Result<()> {
+    if !dir.is_dir() {
+        return check_out_dir(Some(dir), false);
+    }
+    check_out_dir(Some(dir), false).map_err(|_| {
+        usage(format!(
+            "{} is not empty and {why}; choose another --out",
+            dir.display()
+        ))
     })
 }
 
@@ -603,7 +617,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
         rows.push(row);
         sources.push(dir);
     }
-    check_out_dir(Some(&args.out), false)?;
+    refuse_taken(&args.out, "would be mixed with the merged scan")?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     for (name, src) in first.points.iter().zip(&sources) {

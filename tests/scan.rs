@@ -137,6 +137,35 @@ fn scan_bad_input_gets_one_line_exit_2() {
 }
 
 #[test]
+fn scan_and_merge_leave_a_taken_directory_alone() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::create_dir(tmp.path().join("taken")).unwrap();
+    std::fs::write(tmp.path().join("taken/notes.txt"), "mine").unwrap();
+    assert!(
+        scan_into(tmp.path(), "s", &["--shard", "0/1"])
+            .status
+            .success()
+    );
+    for args in [
+        vec!["scan", "--alpha", "0.55", "--out", "taken"],
+        vec!["merge", "s", "--out", "taken"],
+    ] {
+        let o = smolsed(tmp.path(), &args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("choose another --out"), "{args:?}: {err}");
+    }
+    let kept: Vec<_> = std::fs::read_dir(tmp.path().join("taken"))
+        .unwrap()
+        .collect();
+    assert_eq!(kept.len(), 1);
+    assert_eq!(
+        std::fs::read_to_string(tmp.path().join("taken/notes.txt")).unwrap(),
+        "mine"
+    );
+}
+
+#[test]
 fn scan_help_lists_the_scan_flags() {
     let tmp = tempfile::tempdir().unwrap();
     let o = smolsed(tmp.path(), &["scan", "--help"]);
