@@ -36,6 +36,20 @@ pub struct AnalyzeArgs {
     pub df_window: Option<String>,
 }
 
+impl AnalyzeArgs {
+    /// The analysis of `dir` with the default tail and collapse windows and
+    /// the given τ and d_f windows (what scan, plot and validate ask for).
+    pub fn of(dir: &Path, tau_window: Option<String>, df_window: Option<String>) -> Self {
+        AnalyzeArgs {
+            dir: dir.to_path_buf(),
+            tau_window,
+            tail_window: None,
+            collapse_window: None,
+            df_window,
+        }
+    }
+}
+
 /// Checks `lo:hi` windows before a long job passes them on.
 pub fn parse_windows(tau: Option<&str>, df: Option<&str>) -> anyhow::Result<()> {
     let any = Window { lo: 1.0, hi: 2.0 };

@@ -375,13 +375,7 @@ fn theory_df(alpha: f64) -> f64 {
 /// Runs `smolsed analyze` with its default windows on a directory that has
 /// not been analysed.
 fn analyse_first(dir: &Path) -> anyhow::Result<()> {
-    crate::analyze::analyze(crate::analyze::AnalyzeArgs {
-        dir: dir.to_path_buf(),
-        tau_window: None,
-        tail_window: None,
-        collapse_window: None,
-        df_window: None,
-    })
+    crate::analyze::analyze(crate::analyze::AnalyzeArgs::of(dir, None, None))
     .with_context(|| {
         format!(
             "{} has no analysis and the default windows do not fit it (run smolsed analyze {} with other windows first)",
@@ -778,7 +772,11 @@ fn scan_figures(dir: &Path) -> anyhow::Result<Vec<Figure>> {
 
 /// Renders one figure into `dir` (created if needed).
 pub(crate) fn render_figure(fig: Figure, dir: &Path) -> anyhow::Result<String> {
-    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    static REGISTER: std::sync::Once = std::sync::Once::new();
+    // an embedded font that fails to parse shows in every PNG test
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     render(fig, dir)
 }

@@ -374,7 +374,7 @@ pub fn scan(args: ScanArgs) -> anyhow::Result<()> {
             Err(e) => failed.push(format!("{name}: {}", format!("{e:#}").replace('\n', " "))),
         }
     }
-    write_summary(&flags.out, &rows)?;
+    write_summary(&flags.out, &scan.points, &rows)?;
     if interrupted {
         return Err(anyhow::Error::new(Interrupted(format!(
             "scan stopped with checkpoints; run the same command again to continue {}",
@@ -471,13 +471,11 @@ fn run_point(scan: &Scan, p: &Point, root: &Path) -> anyhow::Result<Row> {
             Job::Particles(a) => crate::particles_cmd::particles(a)?,
         }
     }
-    crate::analyze::analyze(crate::analyze::AnalyzeArgs {
-        dir: dir.clone(),
-        tau_window: scan.tau_window.clone(),
-        tail_window: None,
-        collapse_window: None,
-        df_window: scan.df_window.clone(),
-    })
+    crate::analyze::analyze(crate::analyze::AnalyzeArgs::of(
+        &dir,
+        scan.tau_window.clone(),
+        scan.df_window.clone(),
+    ))
     .context("analysis")?;
     let e: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("exponents.json"))?)?;
@@ -518,8 +516,7 @@ fn run_point(scan: &Scan, p: &Point, root: &Path) -> anyhow::Result<Row> {
 }
 
 /// `summary.csv`: the rows in scan order.
-fn write_summary(dir: &Path, rows: &[Row]) -> anyhow::Result<()> {
-    let order: Vec<String> = read_scan(dir)?.points;
+fn write_summary(dir: &Path, order: &[String], rows: &[Row]) -> anyhow::Result<()> {
     let mut sorted: Vec<&Row> = rows.iter().collect();
     sorted.sort_by_key(|r| order.iter().position(|p| *p == r.point));
     let opt = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
@@ -628,7 +625,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
         writeln!(w)?;
         Ok(())
     })?;
-    write_summary(&args.out, &rows)?;
+    write_summary(&args.out, &first.points, &rows)?;
     println!(
         "merged {n} shards ({} points) into {}",
         rows.len(),

@@ -158,28 +158,19 @@ fn ode(out: &Path, f: impl FnOnce(&mut RunArgs)) -> anyhow::Result<()> {
 }
 
 fn analyse(dir: &Path, tau: Option<&str>, df: Option<&str>) -> anyhow::Result<serde_json::Value> {
-    crate::analyze::analyze(crate::analyze::AnalyzeArgs {
-        dir: dir.to_path_buf(),
-        tau_window: tau.map(String::from),
-        tail_window: None,
-        collapse_window: None,
-        df_window: df.map(String::from),
-    })?;
+    crate::analyze::analyze(crate::analyze::AnalyzeArgs::of(
+        dir,
+        tau.map(String::from),
+        df.map(String::from),
+    ))?;
     json(&dir.join("exponents.json"))
 }
 
 /// Copies `figures/NAME.*` of a directory into the case's results.
 fn keep_figures(from: &Path, to: &Path, names: &[&str]) -> anyhow::Result<()> {
-    let dst = to.join("figures");
-    std::fs::create_dir_all(&dst)?;
-    for n in names {
-        for ext in ["png", "svg", "csv"] {
-            let f = format!("{n}.{ext}");
-            std::fs::copy(from.join("figures").join(&f), dst.join(&f))
-                .with_context(|| format!("no figure {f} in {}", from.display()))?;
-        }
-    }
-    Ok(())
+    names
+        .iter()
+        .try_for_each(|n| keep_figure_as(from, n, to, n))
 }
 
 /// Copies `figures/NAME.*` of a directory into the case's results as `NEW.*`.
@@ -576,12 +567,10 @@ fn tau_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
             .unwrap_or("400")
             .to_string())
     };
-    for (engine, scan) in [
-        ("particles", particles.clone()),
-        ("mean-field ODE", ode_scan(ctx)?),
-    ] {
-        let last = s_last(&scan)?;
-        for r in summary_rows(&scan)?.iter().filter(|r| r[0] >= 0.5 - 1e-9) {
+    let ode = ode_scan(ctx)?;
+    for (engine, scan) in [("particles", &particles), ("mean-field ODE", &ode)] {
+        let last = s_last(scan)?;
+        for r in summary_rows(scan)?.iter().filter(|r| r[0] >= 0.5 - 1e-9) {
             out.push(against_paper(
                 "tau-alpha",
                 format!("{engine} α = {}: τ of φ ~ x^−τ at s = {last}", r[0]),
@@ -590,7 +579,6 @@ fn tau_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
             ));
         }
     }
-    let ode = ode_scan(ctx)?;
     plot(&ode, &[])?;
     keep_figures(&ode, res, &["tau_alpha"])?;
     plot(&particles, &[])?;
