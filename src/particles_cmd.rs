@@ -183,16 +183,20 @@ impl RunState {
     /// Records the distribution, one random projection of every cluster
     /// (paper §V) and the geometry of the largest clusters.
     fn record(&mut self, plan: &Plan, grid: &MassGrid) {
-        let sim = &mut self.sim;
+        // the rotations first: they draw from the run's stream
+        let rotations: Vec<_> = (0..self.sim.clusters())
+            .map(|_| self.sim.random_rotation())
+            .collect();
+        let sim = &self.sim;
+        let live: Vec<_> = sim.live().collect();
         let v = sim.volume();
         let mut counts = vec![0.0; grid.len()];
-        for c in sim.live() {
+        for c in &live {
             grid.deposit(c.mass / plan.mass_unit(), 1.0, &mut counts);
         }
         counts.iter_mut().for_each(|c| *c /= v);
-        let rotations: Vec<_> = (0..sim.clusters()).map(|_| sim.random_rotation()).collect();
         let mut largest: Vec<(f64, usize)> = Vec::new();
-        for (k, (c, rot)) in sim.live().zip(&rotations).enumerate() {
+        for (k, (c, rot)) in live.iter().zip(&rotations).enumerate() {
             let (d_max, d_width) = projected_dimensions(c, rot);
             self.projections.push(Projection {
                 t: sim.t(),
@@ -205,7 +209,6 @@ impl RunState {
         }
         largest.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
         largest.truncate(SAMPLES_PER_OUTPUT);
-        let live: Vec<_> = sim.live().collect();
         for &(mass, k) in &largest {
             self.samples.push(Sample {
                 output: self.next,
