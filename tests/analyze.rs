@@ -90,10 +90,7 @@ fn analyze_refuses_data_that_cannot_support_a_fit() {
         let mut full = vec!["analyze", "three"];
         full.extend(args);
         let o = smolsed(tmp.path(), &full);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{err}");
-        assert!(err.contains(needle), "{err}");
-        assert_eq!(err.trim_end().lines().count(), 1);
+        common::assert_one_line_refusal(&o, needle, &full);
     }
 }
 

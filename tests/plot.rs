@@ -112,9 +112,6 @@ fn plot_refuses_what_it_cannot_draw() {
         ),
     ] {
         let o = smolsed(tmp.path(), &args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-        assert!(err.contains(needle), "{args:?}: {err}");
+        common::assert_one_line_refusal(&o, needle, &args);
     }
 }

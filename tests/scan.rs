@@ -128,10 +128,7 @@ fn scan_bad_input_gets_one_line_exit_2() {
         full.extend(args.iter().copied());
         full.extend(["--out", "never"]);
         let o = smolsed(tmp.path(), &full);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: {err}");
+        common::assert_one_line_refusal(&o, needle, &args);
         assert!(!tmp.path().join("never").exists(), "{args:?} wrote output");
     }
 }

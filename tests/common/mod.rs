@@ -19,6 +19,21 @@ pub fn smolsed(dir: &Path, args: &[&str]) -> Output {
     smolsed_with_threads(dir, args, None)
 }
 
+/// A refusal: exit code 2 and one line on stderr that contains `needle`.
+pub fn assert_one_line_refusal(o: &Output, needle: &str, what: &dyn std::fmt::Debug) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{what:?}: {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{what:?}: not one line: {err}"
+    );
+    assert!(
+        err.to_lowercase().contains(&needle.to_lowercase()),
+        "{what:?}: '{err}' does not mention '{needle}'"
+    );
+}
+
 /// Every case `(flags, word)` of `smolsed command flags… --out never` must
 /// fail with exit code 2 and one line on stderr that contains `word`, and
 /// write nothing.
@@ -28,17 +43,7 @@ pub fn assert_refused(dir: &Path, command: &str, cases: &[(&[&str], &str)]) {
         full.extend_from_slice(args);
         full.extend_from_slice(&["--out", "never"]);
         let o = smolsed(dir, &full);
-        let err = String::from_utf8_lossy(&o.stderr).into_owned();
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(
-            err.trim_end().lines().count(),
-            1,
-            "{args:?}: not one line: {err}"
-        );
-        assert!(
-            err.to_lowercase().contains(&needle.to_lowercase()),
-            "{args:?}: '{err}' does not mention '{needle}'"
-        );
+        assert_one_line_refusal(&o, needle, args);
         assert!(!dir.join("never").exists(), "{args:?} wrote output");
         assert!(!dir.join("runs").exists(), "{args:?} wrote output");
     }
