@@ -289,14 +289,8 @@ pub fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
         let table: Vec<(f64, f64, f64, usize)> = bins
             .values()
             .map(|&(d, a, a2, n)| {
-                let nf = n as f64;
-                let mean = a / nf;
-                let var = if n > 1 {
-                    (a2 - nf * mean * mean).max(0.0) / (nf - 1.0)
-                } else {
-                    f64::NAN
-                };
-                (d / nf, mean, (var / nf).sqrt(), n)
+                let (mean, se) = smolsed_analysis::mean_se(a, a2, n);
+                (d / n as f64, mean, se, n)
             })
             .collect();
         write_atomic(dir, "aspect.csv", |w| {

@@ -60,19 +60,13 @@ fn bin_sums<'a>(records: impl Iterator<Item = &'a ClusterRecord>, m0: f64, facto
 fn bins_from(sums: &BinSums, m0: f64, factor: f64) -> Vec<MassBin> {
     sums.iter()
         .map(|(&k, &(sm, s1, s2, n))| {
-            let nf = n as f64;
-            let mean = s1 / nf;
-            let var = if n > 1 {
-                (s2 - nf * mean * mean).max(0.0) / (nf - 1.0)
-            } else {
-                f64::NAN
-            };
+            let (ln_rg, ln_rg_err) = crate::mean_se(s1, s2, n);
             MassBin {
                 m_lo: m0 * factor.powi(k as i32),
                 m_hi: m0 * factor.powi(k as i32 + 1),
-                ln_m: sm / nf,
-                ln_rg: mean,
-                ln_rg_err: (var / nf).sqrt(),
+                ln_m: sm / n as f64,
+                ln_rg,
+                ln_rg_err,
                 n,
             }
         })

@@ -16,6 +16,19 @@ pub struct LineFit {
     pub n: usize,
 }
 
+/// Mean and standard error of the mean from `Σx`, `Σx²` and the count
+/// (sample variance with n − 1; the error is NaN for a single value).
+pub fn mean_se(sum: f64, sum2: f64, n: usize) -> (f64, f64) {
+    let nf = n as f64;
+    let mean = sum / nf;
+    let var = if n > 1 {
+        (sum2 - nf * mean * mean).max(0.0) / (nf - 1.0)
+    } else {
+        f64::NAN
+    };
+    (mean, (var / nf).sqrt())
+}
+
 /// Least-squares line through `(x, y)`; `None` with fewer than two distinct x.
 pub fn fit_line(points: &[(f64, f64)]) -> Option<LineFit> {
     let n = points.len();

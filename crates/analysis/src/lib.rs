@@ -39,7 +39,7 @@ pub use appendix::{LinearSizeCollapse, linear_size_collapse};
 pub use clusters::{ClusterRecord, DfFit, LocalDf, MassBin, bin_by_mass, fit_df, local_df};
 pub use distribution::{BinCount, Distribution, ScalingPoint, scaling_moment};
 pub use error::AnalysisError;
-pub use fit::{LineFit, fit_line};
+pub use fit::{LineFit, fit_line, mean_se};
 pub use growth::{GrowthFit, fit_growth, predicted_tau};
 pub use scaling::{
     SmallXShape, TailFit, TauFit, Window, collapse_spread, cumulative_tail, fit_tail, fit_tau,
