@@ -22,9 +22,19 @@ pub const DEFAULT_SEED: u64 = 20040821;
 /// one run are too poor for the moments and the binned distribution.
 pub const MIN_CLUSTERS: usize = 100;
 
-/// Runs the Monte Carlo for `args` and writes the run directory.
-pub fn mc(args: RunArgs) -> anyhow::Result<()> {
-    let command_line: Vec<String> = std::env::args().collect();
+/// A Monte Carlo ensemble's flags, validated.
+pub struct McPlan {
+    cfg: CommonConfig,
+    particles: usize,
+    runs: usize,
+    seed: u64,
+    components: Vec<(u64, f64)>,
+    total_mass: f64,
+}
+
+/// Validates the flags of `smolsed mc` (and of every MC point of a scan)
+/// without running anything.
+pub fn plan(args: RunArgs) -> anyhow::Result<McPlan> {
     let args = args.merge_config_file()?;
     let ode_only = [
         ("--method", args.method.is_some()),
@@ -65,11 +75,32 @@ pub fn mc(args: RunArgs) -> anyhow::Result<()> {
             )));
         }
     }
+    Ok(McPlan {
+        cfg,
+        particles,
+        runs,
+        seed: args.seed.unwrap_or(DEFAULT_SEED),
+        components,
+        total_mass,
+    })
+}
+
+/// Runs the Monte Carlo for `args` and writes the run directory.
+pub fn mc(args: RunArgs) -> anyhow::Result<()> {
+    let command_line: Vec<String> = std::env::args().collect();
+    let McPlan {
+        cfg,
+        particles,
+        runs,
+        seed,
+        components,
+        total_mass,
+    } = plan(args)?;
     check_out_dir(cfg.out.as_deref(), cfg.force)?;
     let options = EnsembleOptions {
         particles,
         runs,
-        seed: args.seed.unwrap_or(DEFAULT_SEED),
+        seed,
         n0: cfg.n0,
         min_clusters: MIN_CLUSTERS,
     };

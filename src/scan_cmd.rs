@@ -339,9 +339,7 @@ pub fn scan(args: ScanArgs) -> anyhow::Result<()> {
             &scan.engine_flags(p, &flags.out.join(&p.name)),
         )? {
             Job::Ode(a) => crate::config::RunConfig::resolve(a).map(|_| ())?,
-            Job::Mc(a) => {
-                crate::config::CommonConfig::resolve(&a.merge_config_file()?).map(|_| ())?
-            }
+            Job::Mc(a) => crate::mc_cmd::plan(a).map(|_| ())?,
             Job::Particles(a) => crate::particles_cmd::plan_from(&a).map(|_| ())?,
         }
     }

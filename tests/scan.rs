@@ -113,6 +113,10 @@ fn scan_bad_input_gets_one_line_exit_2() {
         (vec!["--alpha", "0.5", "--shard", "3/3"], "--shard"),
         (vec!["--alpha", "0.5", "--force"], "--force"),
         (vec!["--alpha", "0.5", "--rtol", "-1"], "rtol"),
+        (
+            vec!["--engine", "mc", "--alpha", "0.55", "--particles", "1"],
+            "--particles",
+        ),
         (vec!["--alpha", "0.5", "--kernels", "sum"], "engine flag"),
         (
             vec!["--engine", "particles", "--alpha", "0.5", "--df", "2"],
