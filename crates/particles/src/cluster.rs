@@ -71,6 +71,17 @@ impl Cluster {
         }
     }
 
+    /// A cluster of `rods` whose mass is the exact `mass` of its monomers
+    /// (integer rod lengths), not the sum of the rotated rods' lengths, which
+    /// carries rounding; the centre of mass, R_g and r weigh the rods by
+    /// their lengths as in [`Cluster::new`].
+    pub fn with_mass(rods: Vec<Rod>, mass: f64) -> Self {
+        Cluster {
+            mass,
+            ..Cluster::new(rods)
+        }
+    }
+
     /// One rod of length `length` through the origin along the direction
     /// `rotation` gives to the z axis.
     pub fn rod(length: f64, rotation: &Rotation) -> Self {

@@ -135,10 +135,7 @@ impl Simulation {
                 let length = if k % 2 == 0 { 1.0 } else { 2.0 };
                 let c = monomer.cluster(length);
                 let rot = Rotation::random(&mut rng);
-                let mut placed = Cluster::new(c.placed(&rot, Vec3::default()));
-                // the nominal mass, not the rotated rods' rounded lengths
-                placed.mass = c.mass;
-                placed
+                Cluster::with_mass(c.placed(&rot, Vec3::default()), c.mass)
             })
             .collect();
         Self::from_clusters(clusters, alpha, monomers as f64 / n0, rng)
@@ -335,9 +332,7 @@ impl Simulation {
             return false;
         };
         let (ma, mb) = (a.mass, b.mass);
-        let mut joined = Cluster::new(contact.rods);
-        // masses stay exact sums of the monomers' (integer) masses
-        joined.mass = ma + mb;
+        let joined = Cluster::with_mass(contact.rods, ma + mb);
         self.records.push(ClusterRecord {
             t: self.t,
             mass: joined.mass,
