@@ -1,23 +1,15 @@
 //! `smolsed`: kinetics of aggregation by differential sedimentation.
 //!
-//! `smolsed run` integrates the Smoluchowski rate equations for the kernel of
-//! Westbrook, Ball, Field & Heymsfield (Phys. Rev. E 70, 021403, 2004) and
-//! writes `run.json`, `moments.csv` and `distribution.csv` into a run
-//! directory. `smolsed` with no subcommand runs the paper's case.
+//! The command line over the `smolsed-study` library: each subcommand is a
+//! clap struct, a call into the library and the printing of its result.
+//! `smolsed` with no subcommand runs the paper's case.
 
-mod analyze;
-mod config;
-mod images;
-mod mc_cmd;
-mod output;
-mod particles_cmd;
-mod plot;
-mod run;
-mod scan_cmd;
-mod theory_cmd;
-mod validate;
+mod args;
+mod cmd;
+mod progress;
 
 use clap::{Parser, Subcommand};
+use smolsed_study::StudyError;
 use std::process::ExitCode;
 
 /// Kinetics of irreversible aggregation by differential sedimentation.
@@ -31,55 +23,40 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Integrate the mean-field rate equations (paper eq. 6) and write a run directory.
-    Run(Box<config::RunArgs>),
+    Run(Box<args::RunArgs>),
     /// Run the Marcus-Lushnikov Monte Carlo of the same kernel (an exact stochastic cross-check).
-    Mc(Box<config::RunArgs>),
+    Mc(Box<args::McArgs>),
     /// Run the paper's 3-D simulation of rod clusters falling, colliding and sticking.
-    Particles(Box<particles_cmd::ParticlesArgs>),
+    Particles(Box<args::ParticlesArgs>),
     /// Fit the scaling function, tau, the tail and the growth law of a run directory.
-    Analyze(analyze::AnalyzeArgs),
+    Analyze(cmd::analyze::AnalyzeArgs),
     /// Run one engine over a grid of alpha (and d_f, bins per decade) and summarise every point.
-    #[command(disable_help_flag = true)]
-    Scan(scan_cmd::ScanArgs),
+    Scan(Box<cmd::scan::ScanArgs>),
     /// Draw the paper's figures (PNG, SVG and CSV) from a run or scan directory into DIR/figures.
-    Plot(plot::PlotArgs),
+    Plot(cmd::plot::PlotArgs),
     /// Check one claim of the paper (or all) and write its verdicts, data and figures.
-    Validate(validate::ValidateArgs),
+    Validate(cmd::validate::ValidateArgs),
     /// Assemble the shards of a scan (from --shard i/n) into one scan directory.
-    Merge(scan_cmd::MergeArgs),
+    Merge(cmd::scan::MergeArgs),
     /// Print the kernel exponents mu, nu, lambda and the self-consistent d_f (paper eqs. 8-11).
-    Theory(theory_cmd::TheoryArgs),
+    Theory(cmd::theory::TheoryArgs),
 }
 
-/// An error in what the user asked for (exit code 2), as opposed to a
-/// numerical failure of a valid run (exit code 1).
-#[derive(Debug)]
-pub struct UsageError(pub String);
+/// The flag of each engine command, by the library's parameter name.
+fn flag(param: &str) -> String {
+    format!("--{}", param.replace('_', "-"))
+}
 
-impl std::fmt::Display for UsageError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+/// A library error in the command line's words: a parameter named at the
+/// start of the message becomes its flag.
+pub fn message(e: &StudyError) -> String {
+    match e {
+        StudyError::InvalidParameter { param, message } => match message.strip_prefix(param) {
+            Some(rest) => format!("{}{rest}", flag(param)),
+            None => message.clone(),
+        },
+        other => other.to_string(),
     }
-}
-
-impl std::error::Error for UsageError {}
-
-/// A long run stopped on request (SIGINT, SIGTERM or its time limit) after
-/// writing a checkpoint (exit code 130).
-#[derive(Debug)]
-pub struct Interrupted(pub String);
-
-impl std::fmt::Display for Interrupted {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for Interrupted {}
-
-/// Shorthand for a usage error.
-pub fn usage(msg: impl Into<String>) -> anyhow::Error {
-    anyhow::Error::new(UsageError(msg.into()))
 }
 
 /// A clap error as one line: the message and what it lists (the missing
@@ -100,6 +77,72 @@ pub fn clap_one_line(e: &clap::Error) -> String {
     }
 }
 
+/// A flag of another engine given to this one: say so rather than clap's
+/// "unexpected argument".
+fn foreign_flag(e: &clap::Error) -> Option<String> {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if e.kind() != ErrorKind::UnknownArgument {
+        return None;
+    }
+    let Some(ContextValue::String(arg)) = e.get(ContextKind::InvalidArg) else {
+        return None;
+    };
+    let name = arg.split('=').next().unwrap_or(arg);
+    let argv: Vec<String> = std::env::args().collect();
+    let command = argv.get(1)?;
+    let engine_flags: [(&str, &[&str]); 3] = [
+        (
+            "run",
+            &[
+                "--kernel",
+                "--df",
+                "--init",
+                "--n0",
+                "--exact-below",
+                "--bins-per-decade",
+                "--times",
+                "--max-mass",
+                "--method",
+                "--scheme",
+                "--rtol",
+                "--atol",
+            ],
+        ),
+        (
+            "mc",
+            &[
+                "--kernel",
+                "--df",
+                "--init",
+                "--n0",
+                "--exact-below",
+                "--bins-per-decade",
+                "--times",
+                "--runs",
+                "--seed",
+                "--particles",
+            ],
+        ),
+        (
+            "particles",
+            &[
+                "--runs",
+                "--seed",
+                "--monomers",
+                "--monomer",
+                "--checkpoint-every",
+                "--time-limit",
+                "--resume",
+            ],
+        ),
+    ];
+    let known_elsewhere = engine_flags
+        .iter()
+        .any(|(c, flags)| c != command && flags.contains(&name));
+    (known_elsewhere && ["run", "mc", "particles"].contains(&command.as_str()))
+        .then(|| format!("{name} does not apply to smolsed {command}"))
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -110,35 +153,49 @@ fn main() -> ExitCode {
                 return ExitCode::SUCCESS;
             }
             // one line, as for every other input error
-            eprintln!("{} (see smolsed --help)", clap_one_line(&e));
+            let scan_flag = e.kind() == ErrorKind::UnknownArgument
+                && std::env::args().nth(1).as_deref() == Some("scan");
+            match foreign_flag(&e) {
+                Some(m) => eprintln!("error: {m}"),
+                // a scan passes every other flag to its engine: neither knows it
+                None if scan_flag => eprintln!(
+                    "error: engine flag: {} (see smolsed scan --help)",
+                    clap_one_line(&e).trim_start_matches("error: ")
+                ),
+                None => eprintln!("{} (see smolsed --help)", clap_one_line(&e)),
+            }
             return ExitCode::from(2);
         }
     };
     let result = match cli.command {
-        Some(Command::Run(args)) => run::run(*args),
-        Some(Command::Mc(args)) => mc_cmd::mc(*args),
-        Some(Command::Particles(args)) => particles_cmd::particles(*args),
-        Some(Command::Analyze(args)) => analyze::analyze(args),
-        Some(Command::Theory(args)) => theory_cmd::theory(args),
-        Some(Command::Scan(args)) => scan_cmd::scan(args),
-        Some(Command::Merge(args)) => scan_cmd::merge(args),
-        Some(Command::Plot(args)) => plot::plot(args),
-        Some(Command::Validate(args)) => validate::validate(args),
-        None => run::run(config::RunArgs::default()),
+        Some(Command::Run(a)) => cmd::run::run(*a),
+        Some(Command::Mc(a)) => cmd::run::mc(*a),
+        Some(Command::Particles(a)) => cmd::run::particles(*a),
+        Some(Command::Analyze(a)) => cmd::analyze::analyze(a),
+        Some(Command::Theory(a)) => cmd::theory::theory(a),
+        Some(Command::Scan(a)) => cmd::scan::scan(*a),
+        Some(Command::Merge(a)) => cmd::scan::merge(a),
+        Some(Command::Plot(a)) => cmd::plot::plot(a),
+        Some(Command::Validate(a)) => cmd::validate::validate(a),
+        None => cmd::run::run(args::RunArgs::default()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            let msg = format!("{e:#}").replace('\n', " ");
-            if e.downcast_ref::<Interrupted>().is_some() {
-                eprintln!("interrupted: {msg}");
-                return ExitCode::from(130);
-            }
-            eprintln!("error: {msg}");
-            if e.downcast_ref::<UsageError>().is_some() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
+            let msg = message(&e).replace('\n', " ");
+            match e {
+                StudyError::Interrupted(_) => {
+                    eprintln!("interrupted: {msg}");
+                    ExitCode::from(130)
+                }
+                StudyError::Usage(_) | StudyError::InvalidParameter { .. } => {
+                    eprintln!("error: {msg}");
+                    ExitCode::from(2)
+                }
+                StudyError::Numerical(_) | StudyError::Io { .. } => {
+                    eprintln!("error: {msg}");
+                    ExitCode::from(1)
+                }
             }
         }
     }

@@ -23,12 +23,16 @@ fn scan_into(dir: &Path, out: &str, extra: &[&str]) -> std::process::Output {
     smolsed(dir, &args)
 }
 
-/// summary.csv without the wall-time column.
+/// summary.csv without the wall-time column (the last but one, before `note`).
 fn summary(dir: &Path) -> Vec<String> {
-    std::fs::read_to_string(dir.join("summary.csv"))
-        .unwrap()
-        .lines()
-        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+    let text = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
+    assert!(text.lines().next().unwrap().ends_with(",wall_seconds,note"));
+    text.lines()
+        .map(|l| {
+            let mut cols: Vec<&str> = l.split(',').collect();
+            cols.remove(cols.len() - 2);
+            cols.join(",")
+        })
         .collect()
 }
 

@@ -13,12 +13,26 @@ pub enum KernelError {
     #[error("unknown kernel '{0}' (expected one of: diffsed, constant, sum, product)")]
     UnknownKernel(String),
     /// The number of exactly resolved integer masses must be in 1..=MAX_BINS.
-    #[error("exact-below must be between 1 and {max} (got {0})", max = crate::MAX_BINS)]
+    #[error("exact_below (the integer masses with a bin each) must be between 1 and {max}, got {0}", max = crate::MAX_BINS)]
     InvalidExactBelow(u64),
     /// Geometric bins per decade must be between 1 and 1000.
-    #[error("bins-per-decade must be between 1 and 1000 (got {0})")]
+    #[error("bins_per_decade must be between 1 and 1000, got {0}")]
     InvalidBinsPerDecade(u64),
     /// The largest mass must be finite and at least 2 (the rods start has mass 2).
-    #[error("max-mass must be a finite number >= 2, got {0}")]
+    #[error("max_mass must be a finite number ≥ 2 (the largest initial mass), got {0}")]
     InvalidMaxMass(f64),
+}
+
+impl KernelError {
+    /// The parameter at fault, as `run.json` names it.
+    pub fn parameter(&self) -> &'static str {
+        match self {
+            KernelError::InvalidAlpha(_) => "alpha",
+            KernelError::InvalidFractalDimension(_) => "df",
+            KernelError::UnknownKernel(_) => "kernel",
+            KernelError::InvalidExactBelow(_) => "exact_below",
+            KernelError::InvalidBinsPerDecade(_) => "bins_per_decade",
+            KernelError::InvalidMaxMass(_) => "max_mass",
+        }
+    }
 }

@@ -8,7 +8,7 @@ use smolsed_kernel::{Kernel, MassGrid, Outputs};
 use std::sync::Arc;
 
 /// Why a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum StopReason {
     /// The last output time was reached.

@@ -1,41 +1,23 @@
-//! `smolsed validate NAME [--quick]`: one command per claim of the paper and
-//! of the design, each run through the same commands a user runs, each
+//! `validate`: one check per claim of the paper and of the design, each
+//! run through the same library calls a user's commands make, each
 //! writing its verdicts (reference, ours, error, tolerance, pass/fail),
 //! the figures behind them and the data they were read from.
 //!
-//! Results go to `validation/results/NAME/` (`--quick`:
-//! `validation/results-quick/`), heavy run directories to
-//! `validation/work[-quick]/`, which later calls reuse: the particle scan
-//! is shared by the d_f, τ, aspect-ratio and appendix cases and is
+//! Results go to `RESULTS/NAME/` (the CLI's default is
+//! `validation/results`, `validation/results-quick` with `--quick`), heavy
+//! run directories to a work root, which later calls reuse: the particle
+//! scan is shared by the d_f, τ, aspect-ratio and appendix cases and is
 //! resumable like every scan.
 
-use crate::analyze::read_columns;
-use crate::config::RunArgs;
-use crate::output::write_atomic;
-use crate::particles_cmd::ParticlesArgs;
-use crate::plot::{Figure, Mark, Series};
-use crate::usage;
-use anyhow::Context;
-use clap::Args;
+use crate::error::{IoContext, Result, usage};
+use crate::figures::{plot_dir, read_columns, render_figure};
+use crate::problem::{McProblem, OdeProblem, ParticleProblem, RunOptions};
+use crate::run_dir::{write_atomic, write_json_ordered};
+use crate::scan::{Engine, Scan, ScanControl, run_scan};
+use crate::{Window, Windows};
 use serde::Serialize;
+use smolsed_plot::{Figure, Mark, Series};
 use std::path::{Path, PathBuf};
-
-/// Flags of `smolsed validate`.
-#[derive(Debug, Args)]
-pub struct ValidateArgs {
-    /// A case (exact, convergence, ode-vs-mc, df-alpha, tau-alpha, phi-shape, aspect, rods-rosettes, appendix) or all.
-    #[arg(default_value = "all")]
-    pub name: String,
-    /// Reduced sizes (what CI runs, about a minute for all cases).
-    #[arg(long)]
-    pub quick: bool,
-    /// Results root [default: validation/results, or validation/results-quick with --quick].
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Where the run directories go [default: validation/work, or validation/work-quick].
-    #[arg(long)]
-    pub work: Option<PathBuf>,
-}
 
 /// The cases, in the order `all` runs them.
 pub const CASES: [&str; 9] = [
@@ -53,14 +35,20 @@ pub const CASES: [&str; 9] = [
 /// One checked claim.
 #[derive(Debug, Clone, Serialize)]
 pub struct Verdict {
-    case: String,
-    claim: String,
-    reference: String,
-    ours: String,
-    error: String,
-    tolerance: String,
+    /// The case.
+    pub case: String,
+    /// What is checked.
+    pub claim: String,
+    /// The reference value.
+    pub reference: String,
+    /// Our value.
+    pub ours: String,
+    /// The difference.
+    pub error: String,
+    /// The tolerance.
+    pub tolerance: String,
     /// `None`: reported, not judged (no independent reference).
-    pass: Option<bool>,
+    pub pass: Option<bool>,
 }
 
 struct Ctx {
@@ -75,13 +63,13 @@ impl Ctx {
     }
 
     /// A fresh run directory under the work root (cleared first).
-    fn fresh(&self, name: &str) -> anyhow::Result<PathBuf> {
+    fn fresh(&self, name: &str) -> Result<PathBuf> {
         let d = self.work_dir(name);
         if d.exists() {
-            std::fs::remove_dir_all(&d).with_context(|| format!("cannot clear {}", d.display()))?;
+            std::fs::remove_dir_all(&d).io(|| format!("cannot clear {}", d.display()))?;
         }
         if let Some(p) = d.parent() {
-            std::fs::create_dir_all(p)?;
+            std::fs::create_dir_all(p).io(|| format!("cannot create {}", p.display()))?;
         }
         Ok(d)
     }
@@ -108,7 +96,7 @@ fn verdict(
 }
 
 /// A value and its error from a run's `exponents.json` (`key`, `key_err`).
-fn measured(dir: &Path, key: &str) -> anyhow::Result<(f64, f64)> {
+fn measured(dir: &Path, key: &str) -> Result<(f64, f64)> {
     let e = json(&dir.join("exponents.json"))?;
     let get = |k: &str| e[k].as_f64().unwrap_or(f64::NAN);
     Ok((get(key), get(&format!("{key}_err"))))
@@ -142,52 +130,52 @@ fn same(case: &str, claim: String, a: (f64, f64), b: (f64, f64), tol: f64) -> Ve
     )
 }
 
-fn json(path: &Path) -> anyhow::Result<serde_json::Value> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    Ok(serde_json::from_str(&text)?)
+fn json(path: &Path) -> Result<serde_json::Value> {
+    crate::run_dir::read_json(path)
 }
 
-fn ode(out: &Path, f: impl FnOnce(&mut RunArgs)) -> anyhow::Result<()> {
-    let mut a = RunArgs {
-        out: Some(out.to_path_buf()),
-        ..Default::default()
-    };
-    f(&mut a);
-    crate::run::run(a)
+fn command_line(case: &str) -> Vec<String> {
+    vec!["smolsed".into(), "validate".into(), case.into()]
 }
 
-fn analyse(dir: &Path, tau: Option<&str>, df: Option<&str>) -> anyhow::Result<serde_json::Value> {
-    crate::analyze::analyze(crate::analyze::AnalyzeArgs::of(
+fn ode(out: &Path, f: impl FnOnce(&mut RunOptions)) -> Result<()> {
+    let mut o = RunOptions::default();
+    f(&mut o);
+    let p = OdeProblem::resolve(&o)?;
+    crate::run_ode(&p, command_line("ode"), |_, _| {})?.save(Some(out), false)?;
+    Ok(())
+}
+
+fn analyse(dir: &Path, df: Option<Window>) -> Result<serde_json::Value> {
+    crate::analyze_dir(
         dir,
-        tau.map(String::from),
-        df.map(String::from),
-    ))?;
+        &Windows {
+            df,
+            ..Default::default()
+        },
+    )?;
     json(&dir.join("exponents.json"))
 }
 
 /// Copies `figures/NAME.*` of a directory into the case's results.
-fn keep_figures(from: &Path, to: &Path, names: &[&str]) -> anyhow::Result<()> {
+fn keep_figures(from: &Path, to: &Path, names: &[&str]) -> Result<()> {
     names
         .iter()
         .try_for_each(|n| keep_figure_as(from, n, to, n))
 }
 
 /// Copies `figures/NAME.*` of a directory into the case's results as `NEW.*`.
-fn keep_figure_as(from: &Path, name: &str, to: &Path, new: &str) -> anyhow::Result<()> {
+fn keep_figure_as(from: &Path, name: &str, to: &Path, new: &str) -> Result<()> {
     for ext in ["png", "svg", "csv"] {
         let src = from.join("figures").join(format!("{name}.{ext}"));
         std::fs::copy(&src, to.join("figures").join(format!("{new}.{ext}")))
-            .with_context(|| format!("no figure {}", src.display()))?;
+            .io(|| format!("no figure {}", src.display()))?;
     }
     Ok(())
 }
 
-fn plot(dir: &Path, with: &[PathBuf]) -> anyhow::Result<()> {
-    crate::plot::plot(crate::plot::PlotArgs {
-        dir: dir.to_path_buf(),
-        with: with.to_vec(),
-    })
+fn plot(dir: &Path, with: &[PathBuf]) -> Result<()> {
+    plot_dir(dir, with).map(|_| ())
 }
 
 fn rel(ours: f64, reference: f64) -> f64 {
@@ -205,7 +193,7 @@ type ExactCase = (&'static str, &'static str, f64, f64, fn(f64) -> (f64, f64));
 /// from monodisperse initial conditions (n0 = 1, dn/dt with the ½ of paper
 /// eq. 5): constant M0 = 1/(1 + t/2), M2 = 1 + t; sum M0 = e^{−t},
 /// M2 = e^{2t}; product (t < 1) M0 = 1 − t/2, M2 = 1/(1 − t).
-fn exact(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+fn exact(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let cases: [ExactCase; 3] = [
         (
             "sum",
@@ -232,7 +220,7 @@ fn exact(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
             a.times = Some(times.clone());
         })?;
         let rows = read_columns(&dir.join("moments.csv"), &["t", "m0", "m2"], &[])?;
-        let last = rows.last().context("no outputs")?;
+        let last = rows.last().ok_or_else(|| usage("no outputs"))?;
         let (m0, m2) = exact(last[0]);
         let (e0, e2) = (rel(last[1], m0), rel(last[2], m2));
         out.push(verdict(
@@ -261,7 +249,7 @@ fn exact(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
                 .collect(),
         ));
     }
-    crate::plot::render_figure(
+    render_figure(
         Figure {
             name: "exact_m2_error".into(),
             title: "Relative error of M2 against the exact solutions".into(),
@@ -278,7 +266,7 @@ fn exact(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
 
 /// Grid convergence of the diffsed ODE (α = 0.55): the time to reach
 /// s = 10⁴ and τ on B = 10, 20, 40 against B = 80.
-fn convergence(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+fn convergence(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let (bins, s_end): (&[u64], f64) = if ctx.quick {
         (&[10, 20, 40], 1e3)
     } else {
@@ -298,8 +286,8 @@ fn convergence(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
             ]);
         })?;
         let m = read_columns(&dir.join("moments.csv"), &["t", "m0"], &[])?;
-        let e = analyse(&dir, None, None)?;
-        let last = m.last().context("no outputs")?;
+        let e = analyse(&dir, None)?;
+        let last = m.last().ok_or_else(|| usage("no outputs"))?;
         rows.push((b, last[0], last[1], e["tau"].as_f64().unwrap_or(f64::NAN)));
     }
     let finest = *rows.last().unwrap();
@@ -352,7 +340,7 @@ fn convergence(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
             ));
         }
     }
-    crate::plot::render_figure(
+    render_figure(
         Figure {
             name: "grid_convergence".into(),
             title: format!("Grid convergence, diffsed α = 0.55 at s = {s_end:.0}"),
@@ -372,7 +360,7 @@ fn convergence(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
 
 /// The ODE against the Monte Carlo of the same kernel: the time at which
 /// each s-value is reached and M0 there, in standard errors of the MC.
-fn ode_vs_mc(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+fn ode_vs_mc(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let (particles, runs) = if ctx.quick {
         (100_000, 4)
     } else {
@@ -382,13 +370,13 @@ fn ode_vs_mc(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     let o = ctx.fresh("ode-vs-mc/ode")?;
     let m = ctx.fresh("ode-vs-mc/mc")?;
     ode(&o, |a| a.s_values = Some(s_values.clone()))?;
-    crate::mc_cmd::mc(RunArgs {
+    let mc = McProblem::resolve(&RunOptions {
         particles: Some(particles),
-        runs: Some(runs),
+        runs: Some(runs as i64),
         s_values: Some(s_values.clone()),
-        out: Some(m.clone()),
         ..Default::default()
     })?;
+    crate::run_mc(&mc, command_line("mc"), &|_, _| {})?.save(Some(&m), false)?;
     let od = read_columns(&o.join("moments.csv"), &["t", "m0", "s"], &[])?;
     let mc = read_columns(
         &m.join("moments.csv"),
@@ -418,8 +406,8 @@ fn ode_vs_mc(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
             Some(zt.abs() <= 4.0 && zm.abs() <= 4.0),
         ));
     }
-    analyse(&o, None, None)?;
-    analyse(&m, None, None)?;
+    analyse(&o, None)?;
+    analyse(&m, None)?;
     plot(&o, std::slice::from_ref(&m))?;
     keep_figures(&o, res, &["engines_phi", "engines_growth"])?;
     // the three engines' φ at α = 0.55 (the particles' time unit differs
@@ -430,76 +418,109 @@ fn ode_vs_mc(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     Ok(out)
 }
 
-/// The particle scan over α shared by the particle cases.
-fn particle_scan(ctx: &Ctx) -> anyhow::Result<PathBuf> {
-    let dir = ctx.work_dir("particles-scan");
-    let mut args: Vec<String> = if ctx.quick {
-        [
-            "--engine",
-            "particles",
-            "--alpha",
-            "0.45,0.5,0.55,0.65",
-            "--monomers",
-            "30000",
-            "--runs",
-            "2",
-            "--s-values",
-            "20,50,100",
-            "--df-window",
-            "10:300",
-        ]
-        .map(String::from)
-        .to_vec()
-    } else {
-        [
-            "--engine",
-            "particles",
-            "--alpha",
-            "0.40:0.65:0.05",
-            "--runs",
-            "4",
-            "--df-window",
-            "30:3000",
-        ]
-        .map(String::from)
-        .to_vec()
+/// Runs a scan into `dir` (continuing it if it is there) and refuses a
+/// scan with failed points.
+fn scan_into(scan: &Scan, dir: &Path) -> Result<()> {
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let ctl = ScanControl {
+        stop: &stop,
+        progress: &|_, _| {},
+        done: &|_| {},
     };
-    args.extend(["--out".into(), dir.display().to_string()]);
-    std::fs::create_dir_all(&ctx.work)?;
-    crate::scan_cmd::scan(crate::scan_cmd::ScanArgs { args })?;
+    let out = run_scan(scan, dir, &ctl)?;
+    match out.failed.into_iter().next() {
+        Some((name, e)) => Err(e.context(format!("scan point {name}"))),
+        None => Ok(()),
+    }
+}
+
+/// The particle scan over α shared by the particle cases.
+fn particle_scan(ctx: &Ctx) -> Result<PathBuf> {
+    let dir = ctx.work_dir("particles-scan");
+    let (alpha, options, df) = if ctx.quick {
+        (
+            vec![0.45, 0.5, 0.55, 0.65],
+            RunOptions {
+                monomers: Some(30_000),
+                runs: Some(2),
+                s_values: Some(vec![20.0, 50.0, 100.0]),
+                ..Default::default()
+            },
+            Window {
+                lo: 10.0,
+                hi: 300.0,
+            },
+        )
+    } else {
+        (
+            vec![0.4, 0.45, 0.5, 0.55, 0.6, 0.65],
+            RunOptions {
+                runs: Some(4),
+                ..Default::default()
+            },
+            Window {
+                lo: 30.0,
+                hi: 3000.0,
+            },
+        )
+    };
+    let windows = Windows {
+        df: Some(df),
+        ..Default::default()
+    };
+    let scan = Scan::new(Engine::Particles, alpha, None, None, options, windows, None)?;
+    std::fs::create_dir_all(&ctx.work).io(|| format!("cannot create {}", ctx.work.display()))?;
+    scan_into(&scan, &dir)?;
     Ok(dir)
 }
 
 /// The rosette run at α = 0.5 shared by the rods-against-rosettes cases.
-fn rosettes(ctx: &Ctx) -> anyhow::Result<PathBuf> {
+fn rosettes(ctx: &Ctx) -> Result<PathBuf> {
     let dir = ctx.work_dir("rosettes-0.50");
     if dir.join("exponents.json").is_file() {
         return Ok(dir);
     }
     let dir = ctx.fresh("rosettes-0.50")?;
-    let mut a = ParticlesArgs {
+    let mut o = RunOptions {
         alpha: Some(0.5),
         monomer: Some("rosettes".into()),
-        out: Some(dir.clone()),
+        runs: Some(2),
         ..Default::default()
     };
     if ctx.quick {
-        a.monomers = Some(10_000);
-        a.runs = Some(2);
-        a.s_values = Some(vec![20.0, 50.0, 150.0]);
-    } else {
-        a.runs = Some(2);
+        o.monomers = Some(10_000);
+        o.s_values = Some(vec![20.0, 50.0, 150.0]);
     }
-    crate::particles_cmd::particles(a)?;
-    analyse(
-        &dir,
+    let plan = ParticleProblem::resolve(&o)?;
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    crate::engines::particles::particles_into_dir(
+        crate::engines::particles::Start::Fresh {
+            plan,
+            out: Some(dir.clone()),
+            force: false,
+        },
         None,
-        Some(if ctx.quick { "10:500" } else { "30:3000" }),
+        None,
+        &stop,
+        &|_| {},
+        command_line("particles"),
     )?;
+    let df = if ctx.quick {
+        Window {
+            lo: 10.0,
+            hi: 500.0,
+        }
+    } else {
+        Window {
+            lo: 30.0,
+            hi: 3000.0,
+        }
+    };
+    analyse(&dir, Some(df))?;
     Ok(dir)
 }
 
-fn summary_rows(scan: &Path) -> anyhow::Result<Vec<Vec<f64>>> {
+fn summary_rows(scan: &Path) -> Result<Vec<Vec<f64>>> {
     read_columns(
         &scan.join("summary.csv"),
         &[
@@ -517,7 +538,7 @@ fn summary_rows(scan: &Path) -> anyhow::Result<Vec<Vec<f64>>> {
 
 /// d_f from R_g against m over α, against max[2, 1/(1 − α)] and the
 /// paper's 2.2 ± 0.1 (α = 0.55) and 2.05 ± 0.1 (α = 0.5).
-fn df_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+fn df_alpha(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let scan = particle_scan(ctx)?;
     plot(&scan, &[])?;
     keep_figures(&scan, res, &["df_alpha"])?;
@@ -553,19 +574,16 @@ fn df_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
 
 /// τ: the mean-field ODE over α to s = 10⁵ and the particle simulation at
 /// α = 0.55, against the paper's 1.6 ± 0.1.
-fn tau_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+fn tau_alpha(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let mut out = Vec::new();
     let particles = particle_scan(ctx)?;
-    let s_last = |scan: &Path| -> anyhow::Result<String> {
-        let j = json(&scan.join("scan.json"))?;
-        let args: Vec<String> = serde_json::from_value(j["engine_args"].clone())?;
-        Ok(args
-            .iter()
-            .position(|a| a == "--s-values")
-            .and_then(|k| args.get(k + 1))
-            .and_then(|v| v.rsplit(',').next())
-            .unwrap_or("400")
-            .to_string())
+    let s_last = |scan: &Path| -> Result<String> {
+        let scan = crate::scan::read_scan(scan)?;
+        let last = match &scan.options.s_values {
+            Some(v) => v.last().copied(),
+            None => crate::problem::DEFAULT_PARTICLE_S_VALUES.last().copied(),
+        };
+        Ok(last.map_or("400".into(), |v| v.to_string()))
     };
     let ode = ode_scan(ctx)?;
     for (engine, scan) in [("particles", &particles), ("mean-field ODE", &ode)] {
@@ -588,32 +606,34 @@ fn tau_alpha(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
 
 /// The mean-field ODE over α (self-consistent d_f; α = ½ has a zero kernel
 /// and is left out), shared by the τ and φ-shape cases.
-fn ode_scan(ctx: &Ctx) -> anyhow::Result<PathBuf> {
+fn ode_scan(ctx: &Ctx) -> Result<PathBuf> {
     let dir = ctx.work_dir("ode-scan");
-    let s = if ctx.quick {
-        "100,1000,10000"
+    let s: Vec<f64> = if ctx.quick {
+        vec![100.0, 1000.0, 10000.0]
     } else {
-        "100,300,1000,3000,10000,30000,100000"
+        vec![100.0, 300.0, 1000.0, 3000.0, 10000.0, 30000.0, 100000.0]
     };
-    let mut args: Vec<String> = [
-        "--engine",
-        "ode",
-        "--alpha",
-        "0.40,0.45,0.55,0.60,0.65",
-        "--s-values",
-        s,
-    ]
-    .map(String::from)
-    .to_vec();
-    args.extend(["--out".into(), dir.display().to_string()]);
-    std::fs::create_dir_all(&ctx.work)?;
-    crate::scan_cmd::scan(crate::scan_cmd::ScanArgs { args })?;
+    let options = RunOptions {
+        s_values: Some(s),
+        ..Default::default()
+    };
+    let scan = Scan::new(
+        Engine::Ode,
+        vec![0.4, 0.45, 0.55, 0.6, 0.65],
+        None,
+        None,
+        options,
+        Windows::default(),
+        None,
+    )?;
+    std::fs::create_dir_all(&ctx.work).io(|| format!("cannot create {}", ctx.work.display()))?;
+    scan_into(&scan, &dir)?;
     Ok(dir)
 }
 
 /// The small-x shape of φ: bell-shaped for α < ½, diverging as x^−τ for
 /// α ≥ ½ (paper §IV, after eq. 12), in the ODE and in the particles.
-fn phi_shape(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+fn phi_shape(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let mut out = Vec::new();
     for (engine, scan, figure) in [
         ("mean-field ODE", ode_scan(ctx)?, "phi_shape_ode"),
@@ -658,7 +678,7 @@ fn phi_shape(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
 }
 
 /// The projected aspect ratio at large D, α = 0.5, rods and rosettes.
-fn aspect(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+fn aspect(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let rods = particle_scan(ctx)?.join("alpha-0.500");
     let ros = rosettes(ctx)?;
     plot(&rods, std::slice::from_ref(&ros))?;
@@ -676,7 +696,7 @@ fn aspect(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
 }
 
 /// Rods against rosettes at α = 0.5: the same d_f (paper 2.05 ± 0.1).
-fn rods_rosettes(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+fn rods_rosettes(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let rods = particle_scan(ctx)?.join("alpha-0.500");
     let ros = rosettes(ctx)?;
     plot(&ros, &[])?;
@@ -700,7 +720,7 @@ fn rods_rosettes(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     // the asymptotics: local d_f at the largest well-sampled masses, where
     // the monomers' own shapes (a rosette is three-dimensional at m = 3)
     // no longer show
-    let local = |d: &Path| -> anyhow::Result<(f64, f64)> {
+    let local = |d: &Path| -> Result<(f64, f64)> {
         let rows = read_columns(&d.join("fractal.csv"), &["m", "df", "df_err"], &[])?;
         let (mut sw, mut swx) = (0.0, 0.0);
         for r in rows
@@ -735,7 +755,7 @@ fn rods_rosettes(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
 
 /// The appendix: the linear-size distribution of the α = 0.5 rods,
 /// rescaled by D* = M(3)/M(2), collapses; and D* ∝ s^{1/d_f}.
-fn appendix(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
+fn appendix(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let rods = particle_scan(ctx)?.join("alpha-0.500");
     plot(&rods, &[])?;
     keep_figures(&rods, res, &["linear_size"])?;
@@ -765,10 +785,11 @@ fn appendix(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
             });
     }
     let points: Vec<(f64, f64)> = outputs.iter().map(|o| (o.0.ln(), o.1.ln())).collect();
-    let fit = smolsed_analysis::fit_line(&points).context("D* at fewer than two outputs")?;
+    let fit =
+        smolsed_analysis::fit_line(&points).ok_or_else(|| usage("D* at fewer than two outputs"))?;
     let (spread, n) =
         smolsed_analysis::collapse_spread(&curves, smolsed_analysis::Window { lo: 0.3, hi: 2.0 })
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
+            .map_err(|e| usage(e.to_string()))?;
     let tol = if ctx.quick { 0.5 } else { 0.3 };
     Ok(vec![
         verdict(
@@ -799,7 +820,7 @@ fn appendix(ctx: &Ctx, res: &Path) -> anyhow::Result<Vec<Verdict>> {
     ])
 }
 
-fn write_case(res: &Path, name: &str, verdicts: &[Verdict]) -> anyhow::Result<()> {
+fn write_case(res: &Path, name: &str, verdicts: &[Verdict]) -> Result<()> {
     write_atomic(res, "verdict.json", |w| {
         serde_json::to_writer_pretty(&mut *w, verdicts)?;
         writeln!(w)?;
@@ -812,7 +833,7 @@ fn write_case(res: &Path, name: &str, verdicts: &[Verdict]) -> anyhow::Result<()
     })
 }
 
-fn write_table(w: &mut dyn std::io::Write, verdicts: &[Verdict]) -> anyhow::Result<()> {
+fn write_table(w: &mut dyn std::io::Write, verdicts: &[Verdict]) -> std::io::Result<()> {
     writeln!(
         w,
         "| case | claim | reference | ours | error | tolerance | verdict |"
@@ -833,37 +854,47 @@ fn write_table(w: &mut dyn std::io::Write, verdicts: &[Verdict]) -> anyhow::Resu
     Ok(())
 }
 
-/// Runs one case or all of them.
-pub fn validate(args: ValidateArgs) -> anyhow::Result<()> {
-    let names: Vec<&str> = if args.name == "all" {
+/// Where a validation writes: results and the reusable run directories.
+#[derive(Debug, Clone)]
+pub struct ValidateOptions {
+    /// Reduced sizes (what CI runs).
+    pub quick: bool,
+    /// Results root (`NAME/verdict.{md,json}`, `NAME/figures/`).
+    pub results: PathBuf,
+    /// Where the run directories go.
+    pub work: PathBuf,
+}
+
+/// Runs one case (or `all`, every case in order), writes their verdicts and,
+/// for `all`, `verdicts.{md,json}` into the results root. `report(case,
+/// verdicts, seconds)` is called after each case.
+pub fn validate(
+    name: &str,
+    opts: &ValidateOptions,
+    report: &dyn Fn(&str, &[Verdict], f64),
+) -> Result<Vec<Verdict>> {
+    let names: Vec<&str> = if name == "all" {
         CASES.to_vec()
-    } else if let Some(n) = CASES.iter().find(|c| **c == args.name) {
+    } else if let Some(n) = CASES.iter().find(|c| **c == name) {
         vec![*n]
     } else {
         return Err(usage(format!(
-            "unknown validation case '{}' (expected all or one of {})",
-            args.name,
+            "unknown validation case '{name}' (expected all or one of {})",
             CASES.join(", ")
         )));
     };
-    let suffix = if args.quick { "-quick" } else { "" };
     let ctx = Ctx {
-        quick: args.quick,
-        results: args
-            .out
-            .unwrap_or_else(|| PathBuf::from(format!("validation/results{suffix}"))),
-        work: args
-            .work
-            .unwrap_or_else(|| PathBuf::from(format!("validation/work{suffix}"))),
+        quick: opts.quick,
+        results: opts.results.clone(),
+        work: opts.work.clone(),
     };
     let mut all = Vec::new();
-    for name in names {
+    for case in names {
         let started = std::time::Instant::now();
-        eprintln!("validate {name}{}", if ctx.quick { " (quick)" } else { "" });
-        let res = ctx.results.join(name);
+        let res = ctx.results.join(case);
         std::fs::create_dir_all(res.join("figures"))
-            .with_context(|| format!("cannot create {}", res.display()))?;
-        let verdicts = match name {
+            .io(|| format!("cannot create {}", res.display()))?;
+        let verdicts = match case {
             "exact" => exact(&ctx, &res),
             "convergence" => convergence(&ctx, &res),
             "ode-vs-mc" => ode_vs_mc(&ctx, &res),
@@ -874,17 +905,12 @@ pub fn validate(args: ValidateArgs) -> anyhow::Result<()> {
             "rods-rosettes" => rods_rosettes(&ctx, &res),
             _ => appendix(&ctx, &res),
         }
-        .with_context(|| format!("validation case {name}"))?;
-        write_case(&res, name, &verdicts)?;
-        eprintln!(
-            "validate {name}: {} of {} pass ({:.1} s)",
-            verdicts.iter().filter(|v| v.pass == Some(true)).count(),
-            verdicts.len(),
-            started.elapsed().as_secs_f64()
-        );
+        .map_err(|e| e.context(format!("validation case {case}")))?;
+        write_case(&res, case, &verdicts)?;
+        report(case, &verdicts, started.elapsed().as_secs_f64());
         all.extend(verdicts);
     }
-    if args.name == "all" {
+    if name == "all" {
         write_atomic(&ctx.results, "verdicts.md", |w| {
             writeln!(
                 w,
@@ -902,18 +928,7 @@ pub fn validate(args: ValidateArgs) -> anyhow::Result<()> {
             }
             write_table(w, &all)
         })?;
-        write_atomic(&ctx.results, "verdicts.json", |w| {
-            serde_json::to_writer_pretty(&mut *w, &all)?;
-            writeln!(w)?;
-            Ok(())
-        })?;
+        write_json_ordered(&ctx.results, "verdicts.json", &all)?;
     }
-    let pass = all.iter().filter(|v| v.pass == Some(true)).count();
-    let fail = all.iter().filter(|v| v.pass == Some(false)).count();
-    println!(
-        "{pass} pass, {fail} fail of {} verdicts; tables in {}",
-        all.len(),
-        ctx.results.display()
-    );
-    Ok(())
+    Ok(all)
 }

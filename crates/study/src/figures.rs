@@ -1,338 +1,35 @@
-//! `smolsed plot`: the paper's figures from a run or scan directory, each as
-//! PNG, SVG and the CSV of exactly what is drawn, in `DIR/figures/`.
-//!
-//! A figure is data first ([`Figure`]: named series of points with optional
-//! error bars, axis labels, log or linear axes); one renderer draws every
-//! figure on both backends. The PNG backend draws text with DejaVu Sans,
-//! embedded in the binary, so nothing depends on the machine's fonts.
+//! The paper's figures as data ([`Figure`]) from a run or scan directory,
+//! and their files (PNG, SVG and the CSV of what is drawn) in
+//! `DIR/figures/`.
 
-use crate::analyze::read_columns;
-use crate::output::write_atomic;
-use crate::usage;
-use anyhow::Context;
-use clap::Args;
-use plotters::coord::Shift;
-use plotters::coord::ranged1d::ValueFormatter;
-use plotters::prelude::*;
+use crate::error::{IoContext, Result, usage};
+use crate::run_dir::{RunMeta, write_atomic};
+use smolsed_plot::{Figure, Mark, Series};
 use std::path::{Path, PathBuf};
-
-/// Flags of `smolsed plot`.
-#[derive(Debug, Args)]
-pub struct PlotArgs {
-    /// A run directory (analysed first if it has no exponents.json) or a scan directory.
-    pub dir: PathBuf,
-    /// Other run directories to draw beside it: engines side by side (φ and s(t)), and rods against rosettes (aspect ratio).
-    #[arg(long, num_args = 1..)]
-    pub with: Vec<PathBuf>,
-}
-
-/// How a series is drawn.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Mark {
-    Line,
-    Dashed,
-    Points,
-    ErrorBars,
-}
-
-/// One labelled series: `(x, y, error)` with NaN error for none.
-#[derive(Debug, Clone)]
-pub(crate) struct Series {
-    label: String,
-    mark: Mark,
-    points: Vec<[f64; 3]>,
-}
-
-/// A figure: what is drawn, not how.
-#[derive(Debug, Clone)]
-pub(crate) struct Figure {
-    pub name: String,
-    pub title: String,
-    pub x_label: String,
-    pub y_label: String,
-    pub log_x: bool,
-    pub log_y: bool,
-    pub series: Vec<Series>,
-}
-
-impl Series {
-    pub(crate) fn new(label: impl Into<String>, mark: Mark, points: Vec<[f64; 3]>) -> Self {
-        Series {
-            label: label.into(),
-            mark,
-            points,
-        }
-    }
-}
 
 /// φ below this is not drawn: the stochastic engines cannot resolve it
 /// and the ODE's far tail would squash every other decade.
 const PHI_FLOOR: f64 = 1e-7;
 
-static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
-const SIZE: (u32, u32) = (900, 650);
-
-impl Figure {
-    /// Drops the points a log axis cannot show, so that the CSV holds
-    /// exactly what is drawn.
-    fn drawable(mut self) -> Self {
-        let (lx, ly) = (self.log_x, self.log_y);
-        for s in &mut self.series {
-            s.points.retain(|p| {
-                p[0].is_finite() && p[1].is_finite() && (!lx || p[0] > 0.0) && (!ly || p[1] > 0.0)
-            });
-        }
-        self.series.retain(|s| !s.points.is_empty());
-        self
-    }
-
-    fn extent(&self) -> ([f64; 2], [f64; 2]) {
-        let (mut x, mut y) = (
-            [f64::INFINITY, f64::NEG_INFINITY],
-            [f64::INFINITY, f64::NEG_INFINITY],
-        );
-        for s in &self.series {
-            for p in &s.points {
-                let e = if p[2].is_finite() { p[2] } else { 0.0 };
-                x = [x[0].min(p[0]), x[1].max(p[0])];
-                let lo = if self.log_y && p[1] - e <= 0.0 {
-                    p[1]
-                } else {
-                    p[1] - e
-                };
-                y = [y[0].min(lo), y[1].max(p[1] + e)];
-            }
-        }
-        let pad = |r: [f64; 2], log: bool| {
-            if log {
-                let (a, b) = (r[0].ln(), r[1].ln().max(r[0].ln() + 1e-3));
-                let d = 0.05 * (b - a);
-                [(a - d).exp(), (b + d).exp()]
-            } else {
-                let d = 0.05 * (r[1] - r[0]).max(1e-9 * r[1].abs().max(1.0));
-                [r[0] - d, r[1] + d]
-            }
-        };
-        (pad(x, self.log_x), pad(y, self.log_y))
-    }
-
-    fn write_csv(&self, w: &mut dyn std::io::Write) -> anyhow::Result<()> {
-        writeln!(w, "series,x,y,err")?;
-        for s in &self.series {
-            let label = if s.label.contains([',', '"']) {
-                format!("\"{}\"", s.label.replace('"', "\"\""))
-            } else {
-                s.label.clone()
-            };
-            for p in &s.points {
-                if p[2].is_finite() {
-                    writeln!(w, "{label},{:.9e},{:.9e},{:.9e}", p[0], p[1], p[2])?;
-                } else {
-                    writeln!(w, "{label},{:.9e},{:.9e},", p[0], p[1])?;
-                }
-            }
-        }
-        Ok(())
-    }
+/// Rows of the named columns of a CSV file (the names are looked up in its
+/// header, so the file's column order does not matter).
+pub(crate) fn read_columns(
+    path: &Path,
+    names: &[&str],
+    _optional: &[&str],
+) -> Result<Vec<Vec<f64>>> {
+    let csv = crate::run_dir::Csv::read(path)?;
+    let cols = names
+        .iter()
+        .map(|n| csv.f64(n))
+        .collect::<Result<Vec<_>>>()?;
+    Ok((0..csv.rows())
+        .map(|r| cols.iter().map(|c| c[r]).collect())
+        .collect())
 }
 
-fn colour(i: usize) -> RGBColor {
-    const C: [RGBColor; 8] = [
-        RGBColor(31, 119, 180),
-        RGBColor(214, 39, 40),
-        RGBColor(44, 160, 44),
-        RGBColor(148, 103, 189),
-        RGBColor(255, 127, 14),
-        RGBColor(23, 190, 207),
-        RGBColor(140, 86, 75),
-        RGBColor(0, 0, 0),
-    ];
-    C[i % C.len()]
-}
-
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> anyhow::Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e:?}"))?;
-    let (x, y) = fig.extent();
-    let mut builder = ChartBuilder::on(root);
-    builder
-        .caption(&fig.title, ("sans-serif", 22))
-        .margin(18)
-        .x_label_area_size(55)
-        .y_label_area_size(80);
-    macro_rules! go {
-        ($x:expr, $y:expr) => {{
-            let chart = builder
-                .build_cartesian_2d($x, $y)
-                .map_err(|e| anyhow::anyhow!("{e:?}"))?;
-            draw_in(chart, fig)
-        }};
-    }
-    match (fig.log_x, fig.log_y) {
-        (false, false) => go!(x[0]..x[1], y[0]..y[1]),
-        (true, false) => go!((x[0]..x[1]).log_scale(), y[0]..y[1]),
-        (false, true) => go!(x[0]..x[1], (y[0]..y[1]).log_scale()),
-        (true, true) => go!((x[0]..x[1]).log_scale(), (y[0]..y[1]).log_scale()),
-    }
-}
-
-/// A tick label that reads well on log and linear axes: 3 significant
-/// digits, no trailing zeros, powers of ten beyond 10⁴ or below 10⁻³.
-fn tick(v: &f64) -> String {
-    let v = *v;
-    if v == 0.0 || !v.is_finite() {
-        return "0".into();
-    }
-    let k = v.abs().log10().floor();
-    let mantissa = v / 10f64.powf(k);
-    let power = |k: f64| {
-        const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-        let digits: String = (k.abs() as u64)
-            .to_string()
-            .chars()
-            .map(|d| SUP[d.to_digit(10).unwrap_or(0) as usize])
-            .collect();
-        format!("10{}{digits}", if k < 0.0 { "⁻" } else { "" })
-    };
-    if !(-3.0..=4.0).contains(&k) {
-        if (mantissa.abs() - 1.0).abs() < 1e-6 {
-            return power(k);
-        }
-        return format!("{:.2}×{}", mantissa, power(k));
-    }
-    let digits = (2.0 - k).max(0.0) as usize;
-    let text = format!("{v:.digits$}");
-    if text.contains('.') {
-        text.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        text
-    }
-}
-
-/// A log axis labels only mantissas 1, 2 and 5, so the labels of a short
-/// log range do not run into each other.
-fn log_tick(v: &f64) -> String {
-    let m = v.abs() / 10f64.powf(v.abs().log10().floor());
-    if [1.0, 2.0, 5.0].iter().any(|k| (m - k).abs() < 1e-6) {
-        tick(v)
-    } else {
-        String::new()
-    }
-}
-
-fn draw_in<'a, DB, X, Y>(
-    mut chart: ChartContext<'a, DB, Cartesian2d<X, Y>>,
-    fig: &Figure,
-) -> anyhow::Result<()>
-where
-    DB: DrawingBackend + 'a,
-    DB::ErrorType: 'static,
-    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
-    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
-{
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e:?}");
-    chart
-        .configure_mesh()
-        .x_label_formatter(if fig.log_x { &log_tick } else { &tick })
-        .y_label_formatter(if fig.log_y { &log_tick } else { &tick })
-        .x_desc(&fig.x_label)
-        .y_desc(&fig.y_label)
-        .label_style(("sans-serif", 16))
-        .axis_desc_style(("sans-serif", 19))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(err)?;
-    for (i, s) in fig.series.iter().enumerate() {
-        let c = colour(i);
-        let xy = s.points.iter().map(|p| (p[0], p[1]));
-        let anno = match s.mark {
-            Mark::Line => chart
-                .draw_series(LineSeries::new(xy, c.stroke_width(2)))
-                .map_err(err)?,
-            Mark::Dashed => chart
-                .draw_series(DashedLineSeries::new(xy, 8, 5, c.stroke_width(2)))
-                .map_err(err)?,
-            Mark::Points => chart
-                .draw_series(xy.map(|p| Circle::new(p, 2, c.mix(0.5).filled())))
-                .map_err(err)?,
-            Mark::ErrorBars => {
-                let log_y = fig.log_y;
-                chart
-                    .draw_series(s.points.iter().filter(|p| p[2].is_finite()).map(|p| {
-                        let lo = if log_y && p[1] - p[2] <= 0.0 {
-                            p[1]
-                        } else {
-                            p[1] - p[2]
-                        };
-                        ErrorBar::new_vertical(p[0], lo, p[1], p[1] + p[2], c.stroke_width(2), 8)
-                    }))
-                    .map_err(err)?;
-                chart
-                    .draw_series(xy.map(|p| Circle::new(p, 4, c.filled())))
-                    .map_err(err)?
-            }
-        };
-        let anno = anno.label(s.label.clone());
-        match s.mark {
-            Mark::Points | Mark::ErrorBars => {
-                anno.legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
-            }
-            Mark::Line | Mark::Dashed => {
-                anno.legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
-            }
-        }
-    }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", 16))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(150, 150, 150))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err)?;
-    Ok(())
-}
-
-/// Writes `NAME.png`, `NAME.svg` and `NAME.csv` of a figure.
-fn render(fig: Figure, dir: &Path) -> anyhow::Result<String> {
-    let fig = fig.drawable();
-    if fig.series.is_empty() {
-        anyhow::bail!("figure {} has nothing to draw", fig.name);
-    }
-    write_atomic(dir, &format!("{}.csv", fig.name), |w| fig.write_csv(w))?;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        draw(&root, &fig)?;
-        root.present().map_err(|e| anyhow::anyhow!("{e:?}"))?;
-    }
-    write_atomic(dir, &format!("{}.svg", fig.name), |w| {
-        Ok(w.write_all(svg.as_bytes())?)
-    })?;
-    let mut buffer = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buffer, SIZE).into_drawing_area();
-        draw(&root, &fig)?;
-        root.present().map_err(|e| anyhow::anyhow!("{e:?}"))?;
-    }
-    write_atomic(dir, &format!("{}.png", fig.name), |w| {
-        let mut enc = png::Encoder::new(w, SIZE.0, SIZE.1);
-        enc.set_color(png::ColorType::Rgb);
-        enc.set_depth(png::BitDepth::Eight);
-        enc.write_header()?.write_image_data(&buffer)?;
-        Ok(())
-    })?;
-    Ok(fig.name)
-}
-
-fn read_json(path: &Path) -> anyhow::Result<serde_json::Value> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
-    serde_json::from_str(&text).map_err(|e| usage(format!("malformed {}: {e}", path.display())))
+fn read_json(path: &Path) -> Result<serde_json::Value> {
+    crate::run_dir::read_json(path)
 }
 
 /// Rows of `(t or s, …)` grouped by their first column, in file order.
@@ -347,26 +44,6 @@ fn by_output(rows: Vec<Vec<f64>>) -> Vec<(f64, Vec<Vec<f64>>)> {
     out
 }
 
-/// The label of a run directory in a legend: engine, monomer, α.
-fn run_label(meta: &serde_json::Value) -> String {
-    let p = &meta["parameters"];
-    let engine = meta["engine"].as_str().unwrap_or("run");
-    let alpha = p["alpha"]
-        .as_f64()
-        .or(p["kernel"]["alpha"].as_f64())
-        .map_or(String::new(), |a| format!(", α = {a}"));
-    match p["monomer"].as_str() {
-        Some(m) => format!("{engine} ({m}){alpha}"),
-        None => format!("{engine}{alpha}"),
-    }
-}
-
-/// The run's α, if it has one.
-fn run_alpha(meta: &serde_json::Value) -> Option<f64> {
-    let p = &meta["parameters"];
-    p["alpha"].as_f64().or(p["kernel"]["alpha"].as_f64())
-}
-
 /// d_f = max[2, 1/(1 − α)], the self-consistent theory (paper eq. 11).
 fn theory_df(alpha: f64) -> f64 {
     (1.0 / (1.0 - alpha)).max(2.0)
@@ -374,22 +51,23 @@ fn theory_df(alpha: f64) -> f64 {
 
 /// Runs `smolsed analyze` with its default windows on a directory that has
 /// not been analysed.
-fn analyse_first(dir: &Path) -> anyhow::Result<()> {
-    crate::analyze::analyze(crate::analyze::AnalyzeArgs::of(dir, None, None))
-    .with_context(|| {
-        format!(
-            "{} has no analysis and the default windows do not fit it (run smolsed analyze {} with other windows first)",
-            dir.display(),
-            dir.display()
-        )
-    })
+fn analyse_first(dir: &Path) -> Result<()> {
+    crate::analyze_dir(dir, &crate::Windows::default())
+        .map(|_| ())
+        .map_err(|e| {
+            usage(format!(
+                "{} has no analysis and the default windows do not fit it (run smolsed analyze {} with other windows first): {e}",
+                dir.display(),
+                dir.display()
+            ))
+        })
 }
 
-fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
+pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
     if !dir.join("exponents.json").is_file() {
         analyse_first(dir)?;
     }
-    let meta = read_json(&dir.join("run.json"))?;
+    let meta: RunMeta = crate::run_dir::read_json(&dir.join("run.json"))?;
     let e = read_json(&dir.join("exponents.json"))?;
     let mut figs = Vec::new();
 
@@ -441,7 +119,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
     }
     figs.push(Figure {
         name: "phi_collapse".into(),
-        title: format!("Scaling function φ(x) — {}", run_label(&meta)),
+        title: format!("Scaling function φ(x) — {}", meta.label()),
         x_label: "x = m / s".into(),
         y_label: "φ(x) = s² n(m) / M₁".into(),
         log_x: true,
@@ -512,7 +190,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
                     vec![[10.0, at(10.0), f64::NAN], [m_max, at(m_max), f64::NAN]],
                 ));
             };
-            if let Some(a) = run_alpha(&meta) {
+            if let Some(a) = meta.alpha() {
                 line(
                     theory_df(a),
                     format!("theory d_f = {:.2}", theory_df(a)),
@@ -532,7 +210,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
         }
         figs.push(Figure {
             name: "rg_mass".into(),
-            title: format!("Radius of gyration against mass — {}", run_label(&meta)),
+            title: format!("Radius of gyration against mass — {}", meta.label()),
             x_label: "m (total rod length)".into(),
             y_label: "R_g".into(),
             log_x: true,
@@ -547,7 +225,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
                 Mark::ErrorBars,
                 rows.iter().map(|r| [r[0], r[1], r[2]]).collect(),
             )];
-            if let Some(a) = run_alpha(&meta) {
+            if let Some(a) = meta.alpha() {
                 let x0 = rows.first().map_or(1.0, |r| r[0]);
                 let x1 = rows.last().map_or(10.0, |r| r[0]);
                 series.push(Series::new(
@@ -575,10 +253,10 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
         if !path.is_file() {
             continue;
         }
-        let m = read_json(&d.join("run.json"))?;
+        let m: RunMeta = crate::run_dir::read_json(&d.join("run.json"))?;
         let rows = read_columns(&path, &["d", "aspect", "aspect_se", "clusters"], &[])?;
         aspect.push(Series::new(
-            run_label(&m),
+            m.label(),
             Mark::ErrorBars,
             rows.iter()
                 .filter(|r| r[3] >= 10.0 && r[0] >= 1.0)
@@ -638,7 +316,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
             if !d.join("scaling.csv").is_file() {
                 analyse_first(d)?;
             }
-            let m = read_json(&d.join("run.json"))?;
+            let m: RunMeta = crate::run_dir::read_json(&d.join("run.json"))?;
             let out = by_output(read_columns(
                 &d.join("scaling.csv"),
                 &["s", "x", "phi"],
@@ -646,7 +324,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
             )?);
             if let Some((s, rows)) = out.last() {
                 phi.push(Series::new(
-                    format!("{} at s = {s:.0}", run_label(&m)),
+                    format!("{} at s = {s:.0}", m.label()),
                     Mark::Line,
                     rows.iter()
                         .filter(|r| r[2] >= PHI_FLOOR)
@@ -656,7 +334,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
             }
             let mom = read_columns(&d.join("moments.csv"), &["t", "s"], &[])?;
             growth.push(Series::new(
-                run_label(&m),
+                m.label(),
                 if mom.len() < 20 {
                     Mark::ErrorBars
                 } else {
@@ -693,7 +371,7 @@ fn run_figures(dir: &Path, with: &[PathBuf]) -> anyhow::Result<Vec<Figure>> {
     Ok(figs)
 }
 
-fn scan_figures(dir: &Path) -> anyhow::Result<Vec<Figure>> {
+pub fn scan_figures(dir: &Path) -> Result<Vec<Figure>> {
     let scan = read_json(&dir.join("scan.json"))?;
     let engine = scan["engine"].as_str().unwrap_or("");
     let rows = read_columns(
@@ -770,28 +448,32 @@ fn scan_figures(dir: &Path) -> anyhow::Result<Vec<Figure>> {
     Ok(figs)
 }
 
-/// Renders one figure into `dir` (created if needed).
-pub(crate) fn render_figure(fig: Figure, dir: &Path) -> anyhow::Result<String> {
-    static REGISTER: std::sync::Once = std::sync::Once::new();
-    // an embedded font that fails to parse shows in every PNG test
-    REGISTER.call_once(|| {
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
-    });
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    render(fig, dir)
+/// Writes `NAME.png`, `NAME.svg` and `NAME.csv` of a figure into `dir`
+/// (created if needed); returns the name.
+pub fn render_figure(fig: Figure, dir: &Path) -> Result<String> {
+    std::fs::create_dir_all(dir).io(|| format!("cannot create {}", dir.display()))?;
+    let r = smolsed_plot::render(fig)?;
+    write_atomic(dir, &format!("{}.csv", r.name), |w| w.write_all(&r.csv))?;
+    write_atomic(dir, &format!("{}.svg", r.name), |w| {
+        w.write_all(r.svg.as_bytes())
+    })?;
+    write_atomic(dir, &format!("{}.png", r.name), |w| w.write_all(&r.png))?;
+    Ok(r.name)
 }
 
-fn render_all(figs: Vec<Figure>, out: &Path) -> anyhow::Result<Vec<String>> {
+fn render_all(figs: Vec<Figure>, out: &Path) -> Result<Vec<String>> {
     figs.into_iter().map(|f| render_figure(f, out)).collect()
 }
 
-/// Draws every figure the directory has the data for.
-pub fn plot(args: PlotArgs) -> anyhow::Result<()> {
-    let dir = &args.dir;
+/// Draws every figure a run or scan directory has the data for into
+/// `DIR/figures/` (a run is analysed first if it has no analysis; a scan's
+/// complete points get their own run figures too); `with` adds runs to
+/// the figures that compare runs. Returns the names of `DIR`'s figures.
+pub fn plot_dir(dir: &Path, with: &[PathBuf]) -> Result<Vec<String>> {
     if !dir.is_dir() {
         return Err(usage(format!("{} is not a directory", dir.display())));
     }
-    for w in &args.with {
+    for w in with {
         if !w.join("run.json").is_file() {
             return Err(usage(format!(
                 "--with {}: not a run directory",
@@ -803,7 +485,7 @@ pub fn plot(args: PlotArgs) -> anyhow::Result<()> {
     let figs = if is_scan {
         scan_figures(dir)?
     } else if dir.join("run.json").is_file() {
-        run_figures(dir, &args.with)?
+        run_figures(dir, with)?
     } else {
         return Err(usage(format!(
             "{} is neither a run directory (run.json) nor a scan directory (scan.json)",
@@ -818,16 +500,10 @@ pub fn plot(args: PlotArgs) -> anyhow::Result<()> {
         let scan = read_json(&dir.join("scan.json"))?;
         for point in scan["points"].as_array().into_iter().flatten() {
             let p = dir.join(point.as_str().unwrap_or_default());
-            if p.join("point.json").is_file() {
-                render_all(run_figures(&p, &args.with)?, &p.join("figures"))?;
+            if p.join("point.json").is_file() && p.join("run.json").is_file() {
+                render_all(run_figures(&p, with)?, &p.join("figures"))?;
             }
         }
     }
-    println!(
-        "wrote {} figures (PNG, SVG and CSV) in {}: {}",
-        names.len(),
-        out.display(),
-        names.join(", ")
-    );
-    Ok(())
+    Ok(names)
 }

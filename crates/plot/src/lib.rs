@@ -1,0 +1,421 @@
+//! Figures as data, and their rendering.
+//!
+//! A [`Figure`] is what is drawn, not how: named [`Series`] of points with
+//! optional error bars, axis labels, log or linear axes. [`render`] draws a
+//! figure on both plotters backends and returns the PNG bytes, the SVG text
+//! and the CSV of exactly the points drawn (`series,x,y,err`); the caller
+//! writes them. The PNG backend draws text with DejaVu Sans, embedded in the
+//! library (Bitstream Vera licence in `assets/fonts`), so nothing depends on
+//! the machine's fonts. [`cluster_png`] draws the silhouette of a projected
+//! cluster of rods (the paper's figure 5b).
+
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::prelude::*;
+use smolsed_particles::Rod;
+
+/// A figure that could not be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The backend failed (plotters' own message).
+    #[error("drawing failed: {0}")]
+    Draw(String),
+    /// Every series was empty once the points an axis cannot show were dropped.
+    #[error("figure {0} has nothing to draw")]
+    Empty(String),
+    /// Writing the CSV or encoding the PNG failed.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// The PNG encoder failed.
+    #[error("PNG encoding failed: {0}")]
+    Png(#[from] png::EncodingError),
+}
+
+/// A rendered figure: the three files of one figure.
+#[derive(Debug, Clone)]
+pub struct Rendered {
+    /// The figure's name (the files are `NAME.png`, `NAME.svg`, `NAME.csv`).
+    pub name: String,
+    /// PNG bytes, 900 × 650 pixels.
+    pub png: Vec<u8>,
+    /// SVG text.
+    pub svg: String,
+    /// The CSV of the points drawn.
+    pub csv: Vec<u8>,
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mark {
+    /// A solid line through the points.
+    Line,
+    /// A dashed line (fits and theory).
+    Dashed,
+    /// Small translucent dots (clouds of many points).
+    Points,
+    /// Filled markers with vertical error bars.
+    ErrorBars,
+}
+
+/// One labelled series: `(x, y, error)` with NaN error for none.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// How it is drawn.
+    pub mark: Mark,
+    /// `(x, y, error)`, NaN error for none.
+    pub points: Vec<[f64; 3]>,
+}
+
+/// A figure: what is drawn, not how.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// File stem of the figure (`phi_collapse` → `phi_collapse.png`, …).
+    pub name: String,
+    /// Caption above the plot.
+    pub title: String,
+    /// Label of the x axis.
+    pub x_label: String,
+    /// Label of the y axis.
+    pub y_label: String,
+    /// Logarithmic x axis.
+    pub log_x: bool,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+    /// The series, drawn in order (colours cycle through eight).
+    pub series: Vec<Series>,
+}
+
+impl Series {
+    /// A series labelled `label`, drawn as `mark`.
+    pub fn new(label: impl Into<String>, mark: Mark, points: Vec<[f64; 3]>) -> Self {
+        Series {
+            label: label.into(),
+            mark,
+            points,
+        }
+    }
+}
+
+static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+const SIZE: (u32, u32) = (900, 650);
+
+impl Figure {
+    /// Drops the points a log axis cannot show, so that the CSV holds
+    /// exactly what is drawn.
+    pub fn drawable(mut self) -> Self {
+        let (lx, ly) = (self.log_x, self.log_y);
+        for s in &mut self.series {
+            s.points.retain(|p| {
+                p[0].is_finite() && p[1].is_finite() && (!lx || p[0] > 0.0) && (!ly || p[1] > 0.0)
+            });
+        }
+        self.series.retain(|s| !s.points.is_empty());
+        self
+    }
+
+    fn extent(&self) -> ([f64; 2], [f64; 2]) {
+        let (mut x, mut y) = (
+            [f64::INFINITY, f64::NEG_INFINITY],
+            [f64::INFINITY, f64::NEG_INFINITY],
+        );
+        for s in &self.series {
+            for p in &s.points {
+                let e = if p[2].is_finite() { p[2] } else { 0.0 };
+                x = [x[0].min(p[0]), x[1].max(p[0])];
+                let lo = if self.log_y && p[1] - e <= 0.0 {
+                    p[1]
+                } else {
+                    p[1] - e
+                };
+                y = [y[0].min(lo), y[1].max(p[1] + e)];
+            }
+        }
+        let pad = |r: [f64; 2], log: bool| {
+            if log {
+                let (a, b) = (r[0].ln(), r[1].ln().max(r[0].ln() + 1e-3));
+                let d = 0.05 * (b - a);
+                [(a - d).exp(), (b + d).exp()]
+            } else {
+                let d = 0.05 * (r[1] - r[0]).max(1e-9 * r[1].abs().max(1.0));
+                [r[0] - d, r[1] + d]
+            }
+        };
+        (pad(x, self.log_x), pad(y, self.log_y))
+    }
+
+    /// The CSV of what is drawn: `series,x,y,err`, one row per point.
+    pub fn write_csv(&self, w: &mut dyn std::io::Write) -> Result<(), PlotError> {
+        writeln!(w, "series,x,y,err")?;
+        for s in &self.series {
+            let label = if s.label.contains([',', '"']) {
+                format!("\"{}\"", s.label.replace('"', "\"\""))
+            } else {
+                s.label.clone()
+            };
+            for p in &s.points {
+                if p[2].is_finite() {
+                    writeln!(w, "{label},{:.9e},{:.9e},{:.9e}", p[0], p[1], p[2])?;
+                } else {
+                    writeln!(w, "{label},{:.9e},{:.9e},", p[0], p[1])?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn colour(i: usize) -> RGBColor {
+    const C: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(23, 190, 207),
+        RGBColor(140, 86, 75),
+        RGBColor(0, 0, 0),
+    ];
+    C[i % C.len()]
+}
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)
+        .map_err(|e| PlotError::Draw(format!("{e:?}")))?;
+    let (x, y) = fig.extent();
+    let mut builder = ChartBuilder::on(root);
+    builder
+        .caption(&fig.title, ("sans-serif", 22))
+        .margin(18)
+        .x_label_area_size(55)
+        .y_label_area_size(80);
+    macro_rules! go {
+        ($x:expr, $y:expr) => {{
+            let chart = builder
+                .build_cartesian_2d($x, $y)
+                .map_err(|e| PlotError::Draw(format!("{e:?}")))?;
+            draw_in(chart, fig)
+        }};
+    }
+    match (fig.log_x, fig.log_y) {
+        (false, false) => go!(x[0]..x[1], y[0]..y[1]),
+        (true, false) => go!((x[0]..x[1]).log_scale(), y[0]..y[1]),
+        (false, true) => go!(x[0]..x[1], (y[0]..y[1]).log_scale()),
+        (true, true) => go!((x[0]..x[1]).log_scale(), (y[0]..y[1]).log_scale()),
+    }
+}
+
+/// A tick label that reads well on log and linear axes: 3 significant
+/// digits, no trailing zeros, powers of ten beyond 10⁴ or below 10⁻³.
+fn tick(v: &f64) -> String {
+    let v = *v;
+    if v == 0.0 || !v.is_finite() {
+        return "0".into();
+    }
+    let k = v.abs().log10().floor();
+    let mantissa = v / 10f64.powf(k);
+    let power = |k: f64| {
+        const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+        let digits: String = (k.abs() as u64)
+            .to_string()
+            .chars()
+            .map(|d| SUP[d.to_digit(10).unwrap_or(0) as usize])
+            .collect();
+        format!("10{}{digits}", if k < 0.0 { "⁻" } else { "" })
+    };
+    if !(-3.0..=4.0).contains(&k) {
+        if (mantissa.abs() - 1.0).abs() < 1e-6 {
+            return power(k);
+        }
+        return format!("{:.2}×{}", mantissa, power(k));
+    }
+    let digits = (2.0 - k).max(0.0) as usize;
+    let text = format!("{v:.digits$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+/// A log axis labels only mantissas 1, 2 and 5, so the labels of a short
+/// log range do not run into each other.
+fn log_tick(v: &f64) -> String {
+    let m = v.abs() / 10f64.powf(v.abs().log10().floor());
+    if [1.0, 2.0, 5.0].iter().any(|k| (m - k).abs() < 1e-6) {
+        tick(v)
+    } else {
+        String::new()
+    }
+}
+
+fn draw_in<'a, DB, X, Y>(
+    mut chart: ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    fig: &Figure,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| PlotError::Draw(format!("{e:?}"));
+    chart
+        .configure_mesh()
+        .x_label_formatter(if fig.log_x { &log_tick } else { &tick })
+        .y_label_formatter(if fig.log_y { &log_tick } else { &tick })
+        .x_desc(&fig.x_label)
+        .y_desc(&fig.y_label)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 19))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    for (i, s) in fig.series.iter().enumerate() {
+        let c = colour(i);
+        let xy = s.points.iter().map(|p| (p[0], p[1]));
+        let anno = match s.mark {
+            Mark::Line => chart
+                .draw_series(LineSeries::new(xy, c.stroke_width(2)))
+                .map_err(err)?,
+            Mark::Dashed => chart
+                .draw_series(DashedLineSeries::new(xy, 8, 5, c.stroke_width(2)))
+                .map_err(err)?,
+            Mark::Points => chart
+                .draw_series(xy.map(|p| Circle::new(p, 2, c.mix(0.5).filled())))
+                .map_err(err)?,
+            Mark::ErrorBars => {
+                let log_y = fig.log_y;
+                chart
+                    .draw_series(s.points.iter().filter(|p| p[2].is_finite()).map(|p| {
+                        let lo = if log_y && p[1] - p[2] <= 0.0 {
+                            p[1]
+                        } else {
+                            p[1] - p[2]
+                        };
+                        ErrorBar::new_vertical(p[0], lo, p[1], p[1] + p[2], c.stroke_width(2), 8)
+                    }))
+                    .map_err(err)?;
+                chart
+                    .draw_series(xy.map(|p| Circle::new(p, 4, c.filled())))
+                    .map_err(err)?
+            }
+        };
+        let anno = anno.label(s.label.clone());
+        match s.mark {
+            Mark::Points | Mark::ErrorBars => {
+                anno.legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+            }
+            Mark::Line | Mark::Dashed => {
+                anno.legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+            }
+        }
+    }
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", 16))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(150, 150, 150))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn register_font() {
+    static REGISTER: std::sync::Once = std::sync::Once::new();
+    // an embedded font that fails to parse shows in every PNG test
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+fn encode_png(buffer: &[u8], size: (u32, u32)) -> Result<Vec<u8>, PlotError> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, size.0, size.1);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.write_header()?.write_image_data(buffer)?;
+    }
+    Ok(out)
+}
+
+/// Draws a figure (after dropping the points its axes cannot show) as PNG,
+/// SVG and the CSV of what is drawn.
+pub fn render(fig: Figure) -> Result<Rendered, PlotError> {
+    register_font();
+    let fig = fig.drawable();
+    if fig.series.is_empty() {
+        return Err(PlotError::Empty(fig.name));
+    }
+    let mut csv = Vec::new();
+    fig.write_csv(&mut csv)?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw(&root, &fig)?;
+        root.present()
+            .map_err(|e| PlotError::Draw(format!("{e:?}")))?;
+    }
+    let mut buffer = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, SIZE).into_drawing_area();
+        draw(&root, &fig)?;
+        root.present()
+            .map_err(|e| PlotError::Draw(format!("{e:?}")))?;
+    }
+    Ok(Rendered {
+        name: fig.name,
+        png: encode_png(&buffer, SIZE)?,
+        svg,
+        csv,
+    })
+}
+
+/// A `size`×`size` PNG of `rods` seen along −z (their projections on the xy
+/// plane as dark strokes on white), scaled so that the projection fills the
+/// image with a 5% margin.
+pub fn cluster_png(rods: &[Rod], size: u32) -> Result<Vec<u8>, PlotError> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for r in rods {
+        for p in [r.a, r.b] {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p.0[k]);
+                hi[k] = hi[k].max(p.0[k]);
+            }
+        }
+    }
+    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
+    let centre = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+    let scale = 0.9 * f64::from(size) / extent;
+    let px = |x: f64, y: f64| {
+        (
+            (0.5 * f64::from(size) + (x - centre[0]) * scale).round() as i32,
+            (0.5 * f64::from(size) - (y - centre[1]) * scale).round() as i32,
+        )
+    };
+    let stroke = ((scale * 0.08).round() as u32).clamp(1, 4);
+    let mut buffer = vec![0u8; (size * size * 3) as usize];
+    {
+        let err = |e| PlotError::Draw(format!("{e:?}"));
+        let root = BitMapBackend::with_buffer(&mut buffer, (size, size)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let style = ShapeStyle::from(&RGBColor(20, 20, 40)).stroke_width(stroke);
+        for r in rods {
+            root.draw(&PathElement::new(
+                vec![px(r.a.0[0], r.a.0[1]), px(r.b.0[0], r.b.0[1])],
+                style,
+            ))
+            .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+    }
+    encode_png(&buffer, (size, size))
+}

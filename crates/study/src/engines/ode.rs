@@ -1,0 +1,143 @@
+//! The rate equations (paper eq. 6) from a validated problem to a run in
+//! memory.
+
+use crate::error::{Result, StudyError, usage};
+use crate::problem::OdeProblem;
+use crate::run_dir::{
+    Conservation, DistributionTable, EngineMeta, GridInfo, KernelInfo, Moments, OdeMeta, RunData,
+    RunMeta, SolverInfo,
+};
+use smolsed_kernel::Kernel;
+use smolsed_ode::{OdeError, Solution, solve_from_init};
+use std::sync::Arc;
+
+/// Integrates the rate equations of `problem`. `progress(t, s)` is called
+/// after every accepted step; `command_line` is recorded in `run.json`.
+pub fn run_ode(
+    problem: &OdeProblem,
+    command_line: Vec<String>,
+    progress: impl FnMut(f64, f64),
+) -> Result<RunData> {
+    let kernel: Arc<dyn Kernel> = Arc::new(problem.kernel);
+    let solution = solve_from_init(
+        problem.grid,
+        kernel,
+        problem.scheme,
+        problem.init,
+        problem.n0,
+        &problem.outputs,
+        &problem.solver,
+        progress,
+    )
+    .map_err(|e| match e {
+        // what was asked for cannot be done
+        e @ (OdeError::InvalidOption(_) | OdeError::NoEvolution { .. }) => usage(e.to_string()),
+        e => StudyError::Numerical(format!("the solver failed: {e}")),
+    })?;
+    let moments = moments_of(&solution);
+    let distribution = distribution_of(&solution);
+    let meta = RunMeta::new(
+        command_line,
+        EngineMeta::Ode(metadata(problem, &solution, &moments)),
+    );
+    Ok(RunData {
+        meta,
+        moments,
+        distribution,
+        particles: None,
+    })
+}
+
+/// M0 … M3 and the mass past the top at every output.
+fn moments_of(sol: &Solution) -> Moments {
+    let mut m = Moments {
+        m3: Some(Vec::new()),
+        lost_mass: Some(Vec::new()),
+        ..Default::default()
+    };
+    for snap in &sol.snapshots {
+        let u = sol.state_on_final_grid(snap);
+        let [m0, m1, m2] = sol.system.moments012(&u);
+        m.t.push(snap.t);
+        m.m0.push(m0);
+        m.m1.push(m1);
+        m.m2.push(m2);
+        m.s.push(m2 / m1);
+        if let Some(v) = m.m3.as_mut() {
+            v.push(sol.system.moment(&u, 3.0));
+        }
+        if let Some(v) = m.lost_mass.as_mut() {
+            v.push(sol.system.lost(&u).1);
+        }
+    }
+    m
+}
+
+/// Every bin of every output, with the mean mass of each bin's clusters
+/// (`c + h S/N` of the Galerkin cell, the pivot where it is empty).
+fn distribution_of(sol: &Solution) -> DistributionTable {
+    let mut d = DistributionTable {
+        mean_mass: Some(Vec::new()),
+        ..Default::default()
+    };
+    let bins = sol.system.grid().bins();
+    for snap in &sol.snapshots {
+        for (b, bin) in bins.iter().enumerate().take(snap.n_bins) {
+            let n = snap.state[2 * b];
+            let s = snap.state[2 * b + 1];
+            let mean = if n > 0.0 {
+                bin.pivot + 0.5 * bin.width() * s / n
+            } else {
+                bin.pivot
+            };
+            d.push(snap.t, b, bin, n);
+            if let Some(v) = d.mean_mass.as_mut() {
+                v.push(mean);
+            }
+        }
+    }
+    d
+}
+
+fn metadata(problem: &OdeProblem, sol: &Solution, moments: &Moments) -> OdeMeta {
+    let final_state = sol.snapshots.last().map(|s| sol.state_on_final_grid(s));
+    let (lost_n, lost_m) = final_state
+        .as_ref()
+        .map_or((0.0, 0.0), |u| sol.system.lost(u));
+    let lost = moments.lost_mass.as_deref().unwrap_or(&[]);
+    let mass0 = match (moments.m1.first(), lost.first()) {
+        (Some(m1), Some(l)) => m1 + l,
+        _ => f64::NAN,
+    };
+    let grid = sol.system.grid();
+    OdeMeta {
+        parameters: problem.clone(),
+        kernel: KernelInfo::of(&problem.kernel),
+        grid: GridInfo {
+            exact_below: grid.spec().exact_below,
+            bins_per_decade: grid.spec().bins_per_decade,
+            max_mass: grid.spec().max_mass,
+            capped: grid.is_capped(),
+            final_bins: grid.len(),
+            top: grid.top(),
+            unknowns: sol.system.dim(),
+            cell_pairs: sol.system.n_pairs(),
+        },
+        solver: SolverInfo {
+            method: problem.solver.method.name().to_string(),
+            scheme: problem.scheme,
+            rtol: problem.solver.rtol,
+            atol: problem.solver.atol,
+            stats: sol.stats,
+        },
+        stop_reason: sol.stop_reason,
+        outputs: moments.len(),
+        conservation: Conservation {
+            max_relative_mass_drift: sol.max_mass_drift,
+            mass_past_top: lost_m,
+            number_past_top: lost_n,
+            mass_past_top_fraction: if mass0 > 0.0 { lost_m / mass0 } else { 0.0 },
+        },
+        warnings: problem.setup().warnings(),
+    }
+}

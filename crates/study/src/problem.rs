@@ -1,0 +1,603 @@
+//! Problems: what a user asks of an engine, with defaults and validation.
+//!
+//! [`RunOptions`] is what a front end collects (a flag, a config-file key, a
+//! Python keyword): every field optional, `None` taking the default. Each
+//! engine turns it into its validated problem — [`OdeProblem`],
+//! [`McProblem`], [`ParticleProblem`] — or refuses it with a
+//! [`StudyError`](crate::StudyError) that names the quantity at fault.
+//! Options that do not apply to an engine are refused, not ignored.
+
+use crate::error::{Result, invalid, usage};
+use serde::{Deserialize, Serialize};
+use smolsed_kernel::{BuiltinKernel, GridSpec, Outputs};
+use smolsed_ode::{Init, Method, Scheme, SolverOptions};
+use smolsed_particles::Monomer;
+
+/// Default α: the paper's main case (fig. 2, 3).
+pub const DEFAULT_ALPHA: f64 = 0.55;
+/// Default geometric bins per decade: the cheapest setting that meets the
+/// accuracy targets of `validation/README.md`.
+pub const DEFAULT_BINS_PER_DECADE: u64 = 20;
+/// Default outputs of the kernel engines (ODE, MC): the paper's s-values
+/// (fig. 2) and s = 1000, one decade past them.
+pub const DEFAULT_S_VALUES: [f64; 5] = [20.0, 50.0, 150.0, 400.0, 1000.0];
+/// Default outputs of the particle simulation: the paper's s-values of
+/// fig. 2 only — s = 1000 would leave 375 clusters of 250 000 rods, too few
+/// for a distribution.
+pub const DEFAULT_PARTICLE_S_VALUES: [f64; 4] = [20.0, 50.0, 150.0, 400.0];
+/// Default initial clusters per Monte Carlo run.
+pub const DEFAULT_PARTICLES: usize = 100_000;
+/// Default monomers per particle run (the paper's size).
+pub const DEFAULT_MONOMERS: usize = 250_000;
+/// Largest ensemble member: memory grows with particles × runs in flight.
+pub const MAX_PARTICLES: usize = 100_000_000;
+/// Largest number of runs of an ensemble.
+pub const MAX_RUNS: usize = 10_000;
+/// Default independent Monte Carlo runs.
+pub const DEFAULT_MC_RUNS: usize = 8;
+/// Default independent particle runs.
+pub const DEFAULT_PARTICLE_RUNS: usize = 1;
+/// Default seed (recorded in run.json).
+pub const DEFAULT_SEED: u64 = 20040821;
+/// A Monte Carlo run stops when fewer clusters remain: below this the
+/// statistics of one run are too poor for the moments and the binned
+/// distribution.
+pub const MIN_CLUSTERS: usize = 100;
+
+/// The options of a run as a user gives them; `None` takes the default.
+/// The same keys (kebab-case) are read from a TOML config file, where an
+/// unknown key is an error.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RunOptions {
+    /// Kernel: diffsed, constant, sum or product [diffsed] (ODE, MC).
+    pub kernel: Option<String>,
+    /// Fall-speed exponent α in (0, 1] [0.55].
+    pub alpha: Option<f64>,
+    /// Fractal dimension d_f in (1, 3] [max(2, 1/(1−α)) for α ≤ ⅔, 3 above] (ODE, MC).
+    pub df: Option<f64>,
+    /// Initial condition: rods or monodisperse [rods] (ODE, MC).
+    pub init: Option<String>,
+    /// Total initial number per unit volume [1] (ODE, MC).
+    pub n0: Option<f64>,
+    /// K: integer masses 1..K with a bin each [16, more above 40 bins per decade].
+    pub exact_below: Option<u64>,
+    /// Geometric bins per decade above K [20].
+    pub bins_per_decade: Option<u64>,
+    /// Largest mass of the grid [the grid grows] (ODE).
+    pub max_mass: Option<f64>,
+    /// Output times; the run ends at the last (ODE, MC).
+    pub times: Option<Vec<f64>>,
+    /// Outputs when s = M2/M1 reaches each; the run ends at the last.
+    pub s_values: Option<Vec<f64>>,
+    /// dopri54 or rodas4 [dopri54; rodas4 with fixed pivot] (ODE).
+    pub method: Option<String>,
+    /// galerkin or fixed-pivot [galerkin] (ODE).
+    pub scheme: Option<String>,
+    /// Relative tolerance [1e-6] (ODE).
+    pub rtol: Option<f64>,
+    /// Absolute tolerance [1e-12 × n0] (ODE).
+    pub atol: Option<f64>,
+    /// Initial clusters per run [100000] (MC).
+    pub particles: Option<i64>,
+    /// Independent runs [8 MC, 1 particles].
+    pub runs: Option<i64>,
+    /// Seed; run r uses the seed's stream advanced by r jumps [20040821].
+    pub seed: Option<u64>,
+    /// Primary particles per run [250000] (particles).
+    pub monomers: Option<i64>,
+    /// rods or rosettes [rods] (particles).
+    pub monomer: Option<String>,
+}
+
+impl RunOptions {
+    /// Fills every option that is `None` here from `other` (a flag beats the
+    /// config file).
+    pub fn or(mut self, other: RunOptions) -> Self {
+        macro_rules! fill {
+            ($($f:ident),*) => { $( if self.$f.is_none() { self.$f = other.$f; } )* };
+        }
+        fill!(
+            kernel,
+            alpha,
+            df,
+            init,
+            n0,
+            exact_below,
+            bins_per_decade,
+            max_mass,
+            times,
+            s_values,
+            method,
+            scheme,
+            rtol,
+            atol,
+            particles,
+            runs,
+            seed,
+            monomers,
+            monomer
+        );
+        self
+    }
+
+    /// The options that are set, by name.
+    fn given(&self) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        macro_rules! check {
+            ($($f:ident),*) => { $( if self.$f.is_some() { v.push(stringify!($f)); } )* };
+        }
+        check!(
+            kernel,
+            alpha,
+            df,
+            init,
+            n0,
+            exact_below,
+            bins_per_decade,
+            max_mass,
+            times,
+            s_values,
+            method,
+            scheme,
+            rtol,
+            atol,
+            particles,
+            runs,
+            seed,
+            monomers,
+            monomer
+        );
+        v
+    }
+
+    /// Refuses the options set here that `engine` does not take.
+    fn only(&self, engine: &str, allowed: &[&str]) -> Result<()> {
+        match self.given().into_iter().find(|g| !allowed.contains(g)) {
+            Some(param) => Err(invalid(
+                param,
+                format!("does not apply to the {engine} engine"),
+            )),
+            None => Ok(()),
+        }
+    }
+}
+
+/// The options every kernel engine (ODE, MC) takes.
+const KERNEL_OPTIONS: [&str; 8] = [
+    "kernel",
+    "alpha",
+    "df",
+    "init",
+    "n0",
+    "exact_below",
+    "bins_per_decade",
+    "times",
+];
+
+fn finite_positive(name: &'static str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(invalid(
+            name,
+            format!("must be a finite positive number, got {v}"),
+        ))
+    }
+}
+
+/// Checks that a list of output times or s-values is non-empty, finite,
+/// positive and strictly increasing.
+pub fn increasing(name: &'static str, v: &[f64]) -> Result<()> {
+    if v.is_empty() {
+        return Err(invalid(name, "is empty"));
+    }
+    for &x in v {
+        finite_positive(name, x)?;
+    }
+    if let Some(w) = v.windows(2).find(|w| w[1] <= w[0]) {
+        return Err(invalid(
+            name,
+            format!(
+                "must be strictly increasing ({} is followed by {})",
+                w[0], w[1]
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A count option in `lo..=hi`.
+fn count(
+    name: &'static str,
+    v: Option<i64>,
+    default: usize,
+    lo: usize,
+    hi: usize,
+) -> Result<usize> {
+    let v = v.unwrap_or(default as i64);
+    if (lo as i64..=hi as i64).contains(&v) {
+        Ok(v as usize)
+    } else {
+        Err(invalid(
+            name,
+            format!("must be between {lo} and {hi}, got {v}"),
+        ))
+    }
+}
+
+/// The part of a problem the kernel engines share, validated.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KernelSetup {
+    /// The kernel with its parameters.
+    pub kernel: BuiltinKernel,
+    /// The initial distribution.
+    pub init: Init,
+    /// Total initial number per unit volume.
+    pub n0: f64,
+    /// The grid's layout.
+    pub grid: GridSpec,
+    /// When to write output.
+    pub outputs: Outputs,
+}
+
+impl KernelSetup {
+    /// Applies defaults to the shared options and checks them.
+    pub fn resolve(o: &RunOptions) -> Result<Self> {
+        let kernel_name = o.kernel.as_deref().unwrap_or("diffsed");
+        let alpha = o.alpha.unwrap_or(DEFAULT_ALPHA);
+        if kernel_name != "diffsed" && (o.alpha.is_some() || o.df.is_some()) {
+            return Err(usage(format!(
+                "alpha and d_f apply to the diffsed kernel only (kernel is {kernel_name})"
+            )));
+        }
+        let kernel = BuiltinKernel::from_name(kernel_name, alpha, o.df)?;
+        let init = match o.init.as_deref().unwrap_or("rods") {
+            "rods" => Init::Rods,
+            "monodisperse" => Init::Monodisperse,
+            other => {
+                return Err(usage(format!(
+                    "unknown init '{other}' (expected rods or monodisperse)"
+                )));
+            }
+        };
+        if matches!(kernel, BuiltinKernel::Diffsed { .. }) && init == Init::Monodisperse {
+            return Err(usage(
+                "the diffsed kernel vanishes for equal masses: a monodisperse start never evolves (start from rods)",
+            ));
+        }
+        let n0 = finite_positive("n0", o.n0.unwrap_or(1.0))?;
+        let bins_per_decade = o.bins_per_decade.unwrap_or(DEFAULT_BINS_PER_DECADE);
+        let grid = GridSpec {
+            exact_below: o
+                .exact_below
+                .unwrap_or_else(|| GridSpec::default_exact_below(bins_per_decade)),
+            bins_per_decade,
+            max_mass: o.max_mass,
+        };
+        grid.validate()?;
+        let outputs = match (o.times.clone(), o.s_values.clone()) {
+            (Some(_), Some(_)) => {
+                return Err(usage("give either output times or s-values, not both"));
+            }
+            (Some(t), None) => {
+                increasing("times", &t)?;
+                if matches!(kernel, BuiltinKernel::Product) {
+                    let gel = 1.0 / n0;
+                    if let Some(&last) = t.last()
+                        && last >= gel
+                    {
+                        return Err(usage(format!(
+                            "the product kernel gels at t = 1/n0 = {gel}; times must stay below it (last is {last})"
+                        )));
+                    }
+                }
+                Outputs::Times(t)
+            }
+            (None, s) => {
+                let s = s.unwrap_or_else(|| DEFAULT_S_VALUES.to_vec());
+                increasing("s_values", &s)?;
+                let s0 = init.s0();
+                if s[0] < s0 {
+                    return Err(usage(format!(
+                        "s-value {} is below the initial s = M2/M1 = {s0:.6} of the {} start",
+                        s[0],
+                        o.init.as_deref().unwrap_or("rods")
+                    )));
+                }
+                if let Some(cap) = grid.max_mass {
+                    let last = *s.last().unwrap();
+                    if last >= cap {
+                        return Err(usage(format!(
+                            "s-value {last} cannot be reached on a grid capped at the largest mass {cap} (s ≤ the largest mass)"
+                        )));
+                    }
+                }
+                Outputs::SValues(s)
+            }
+        };
+        if let Some(cap) = grid.max_mass
+            && cap < init.max_mass()
+        {
+            return Err(invalid(
+                "max_mass",
+                format!(
+                    "{cap} is below the largest initial mass {}",
+                    init.max_mass()
+                ),
+            ));
+        }
+        Ok(KernelSetup {
+            kernel,
+            init,
+            n0,
+            grid,
+            outputs,
+        })
+    }
+
+    /// Physics caveats that make numbers grid-dependent: with ν > 1 the
+    /// mean-field equations gel instantly (Van Dongen & Ernst 1987).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if let BuiltinKernel::Diffsed { alpha, df } = self.kernel {
+            let nu = self.kernel.nu();
+            if nu > 1.0 {
+                w.push(format!(
+                    "nu = max(alpha + 1/d_f, 2/d_f) = {nu:.4} > 1 for alpha = {alpha}, d_f = {df:.4}: \
+                     the mean-field equations gel instantly (Van Dongen 1987), results depend on the largest mass and are not converged"
+                ));
+            }
+            if self.kernel.homogeneity() > 1.0 {
+                w.push(format!(
+                    "lambda = alpha + 1/d_f = {:.4} > 1: a gelling kernel",
+                    self.kernel.homogeneity()
+                ));
+            }
+        }
+        w
+    }
+}
+
+/// A validated problem of the rate equations: every parameter after
+/// defaults (what `run.json` records as `parameters`).
+pub type OdeProblem = crate::run_dir::OdeParameters;
+
+impl OdeProblem {
+    /// Applies defaults and checks every option.
+    pub fn resolve(o: &RunOptions) -> Result<Self> {
+        let mut allowed = KERNEL_OPTIONS.to_vec();
+        allowed.extend(["s_values", "max_mass", "method", "scheme", "rtol", "atol"]);
+        o.only("ode", &allowed)?;
+        let KernelSetup {
+            kernel,
+            init,
+            n0,
+            grid,
+            outputs,
+        } = KernelSetup::resolve(o)?;
+        let scheme = match o.scheme.as_deref().unwrap_or("galerkin") {
+            "galerkin" | "dg" => Scheme::Galerkin,
+            "fixed-pivot" | "fp" => Scheme::FixedPivot,
+            other => {
+                return Err(usage(format!(
+                    "unknown scheme '{other}' (expected galerkin or fixed-pivot)"
+                )));
+            }
+        };
+        let mut solver = SolverOptions::defaults(n0);
+        solver.method = match &o.method {
+            Some(m) => Method::from_name(m).map_err(|e| usage(e.to_string()))?,
+            // measured (validation/README.md): the explicit method is fastest
+            // with the Galerkin scheme; fixed pivot's heavy tail pushes the
+            // grid far out, where the top bins make the system stiff
+            None if scheme == Scheme::FixedPivot => Method::Rodas4,
+            None => Method::Dopri54,
+        };
+        if let Some(r) = o.rtol {
+            solver.rtol = r;
+        }
+        if let Some(a) = o.atol {
+            solver.atol = a;
+        }
+        solver.validate().map_err(|e| {
+            let message = e.to_string();
+            let param = if message.starts_with("rtol") {
+                "rtol"
+            } else {
+                "atol"
+            };
+            crate::StudyError::InvalidParameter { param, message }
+        })?;
+        solver.negative_tolerance = solver.negative_tolerance.max(10.0 * solver.atol);
+        Ok(OdeProblem {
+            kernel,
+            init,
+            n0,
+            grid,
+            outputs,
+            scheme,
+            solver,
+        })
+    }
+
+    /// The shared part.
+    pub fn setup(&self) -> KernelSetup {
+        KernelSetup {
+            kernel: self.kernel,
+            init: self.init,
+            n0: self.n0,
+            grid: self.grid,
+            outputs: self.outputs.clone(),
+        }
+    }
+}
+
+/// A validated Monte Carlo ensemble.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct McProblem {
+    /// Kernel, start, grid for the binned output, outputs.
+    pub setup: KernelSetup,
+    /// Initial clusters per run, N.
+    pub particles: usize,
+    /// Independent runs.
+    pub runs: usize,
+    /// Seed of run 0.
+    pub seed: u64,
+}
+
+impl McProblem {
+    /// Applies defaults and checks every option.
+    pub fn resolve(o: &RunOptions) -> Result<Self> {
+        let mut allowed = KERNEL_OPTIONS.to_vec();
+        allowed.extend(["s_values", "particles", "runs", "seed"]);
+        o.only("mc", &allowed)?;
+        let setup = KernelSetup::resolve(o)?;
+        let particles = count(
+            "particles",
+            o.particles,
+            DEFAULT_PARTICLES,
+            2,
+            MAX_PARTICLES,
+        )?;
+        let runs = count("runs", o.runs, DEFAULT_MC_RUNS, 1, MAX_RUNS)?;
+        let p = McProblem {
+            setup,
+            particles,
+            runs,
+            seed: o.seed.unwrap_or(DEFAULT_SEED),
+        };
+        let total_mass = p.total_mass();
+        if let Outputs::SValues(s) = &p.setup.outputs {
+            let last = *s.last().unwrap();
+            if last >= total_mass {
+                return Err(usage(format!(
+                    "s-value {last} cannot be reached with {particles} particles: s cannot exceed the total mass {total_mass}"
+                )));
+            }
+        }
+        Ok(p)
+    }
+
+    /// The initial masses and their number fractions.
+    pub fn components(&self) -> Vec<(u64, f64)> {
+        self.setup
+            .init
+            .components()
+            .iter()
+            .map(|&(m, f)| (m as u64, f))
+            .collect()
+    }
+
+    /// Total mass of one run, N × the mean initial mass.
+    pub fn total_mass(&self) -> f64 {
+        let mean_mass: f64 = self.components().iter().map(|&(m, f)| m as f64 * f).sum();
+        self.particles as f64 * mean_mass
+    }
+}
+
+/// A validated particle ensemble: everything that determines its results
+/// (the checkpoint's `plan.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParticleProblem {
+    /// The program version (a checkpoint resumes only on the same version).
+    pub version: String,
+    /// Fall-speed exponent α (v = m^α / R_g, paper eq. 4).
+    pub alpha: f64,
+    /// Primary particles per run.
+    pub monomers: usize,
+    /// Rods or rosettes.
+    pub monomer: Monomer,
+    /// Outputs at these s = M2/M1 (monomer units).
+    pub s_values: Vec<f64>,
+    /// Independent runs.
+    pub runs: usize,
+    /// Seed of run 0; run r uses its stream advanced by r jumps.
+    pub seed: u64,
+}
+
+impl ParticleProblem {
+    /// Applies defaults and checks every option.
+    pub fn resolve(o: &RunOptions) -> Result<Self> {
+        o.only(
+            "particles",
+            &["alpha", "monomers", "monomer", "s_values", "runs", "seed"],
+        )?;
+        let alpha = o.alpha.unwrap_or(DEFAULT_ALPHA);
+        if !(alpha.is_finite() && alpha > 0.0 && alpha <= 1.0) {
+            return Err(invalid(
+                "alpha",
+                format!("must be a finite number in (0, 1], got {alpha}"),
+            ));
+        }
+        let monomers = count("monomers", o.monomers, DEFAULT_MONOMERS, 2, MAX_PARTICLES)?;
+        let runs = count("runs", o.runs, DEFAULT_PARTICLE_RUNS, 1, MAX_RUNS)?;
+        let monomer = match o.monomer.as_deref().unwrap_or("rods") {
+            "rods" => Monomer::Rods,
+            "rosettes" => Monomer::Rosettes,
+            other => {
+                return Err(usage(format!(
+                    "unknown monomer '{other}' (expected rods or rosettes)"
+                )));
+            }
+        };
+        let s_values = o
+            .s_values
+            .clone()
+            .unwrap_or_else(|| DEFAULT_PARTICLE_S_VALUES.to_vec());
+        increasing("s_values", &s_values)?;
+        let plan = ParticleProblem {
+            version: crate::VERSION.to_string(),
+            alpha,
+            monomers,
+            monomer,
+            s_values,
+            runs,
+            seed: o.seed.unwrap_or(DEFAULT_SEED),
+        };
+        let total_mass = plan.total_mass();
+        // s of the 1:2 mix: (1·1 + 1·4)/(1 + 2) = 5/3 per unit rod length
+        let s0 = 5.0 / 3.0;
+        if plan.s_values[0] < s0 {
+            return Err(usage(format!(
+                "s-value {} is below the initial s = {s0:.4}",
+                plan.s_values[0]
+            )));
+        }
+        let last = *plan.s_values.last().unwrap();
+        // a run needs clusters left to average over: at least ~30 at the last s
+        if last * 30.0 > total_mass {
+            return Err(usage(format!(
+                "{monomers} monomers are too few to reach s = {last}: the total mass {total_mass} would leave fewer than 30 clusters"
+            )));
+        }
+        Ok(plan)
+    }
+
+    /// The mass of the monomers' mass unit, in rod length: 1 for rods, 3 for
+    /// rosettes (three arms of length L make a rosette of mass L). Moments,
+    /// distributions and s-values count mass in this unit, so that rods and
+    /// rosettes start from the same 1:2 mixture, s0 = 5/3, and rosette
+    /// masses fill the integer bins instead of every third one.
+    pub fn mass_unit(&self) -> f64 {
+        if self.monomer == Monomer::Rosettes {
+            3.0
+        } else {
+            1.0
+        }
+    }
+
+    /// Total mass in monomer units: half the monomers of mass 1, half of 2.
+    pub fn total_mass(&self) -> f64 {
+        1.5 * self.monomers as f64
+    }
+
+    /// The grid the distribution is binned on: the default hybrid grid.
+    pub fn grid(&self) -> GridSpec {
+        GridSpec {
+            exact_below: 16,
+            bins_per_decade: DEFAULT_BINS_PER_DECADE,
+            max_mass: None,
+        }
+    }
+}

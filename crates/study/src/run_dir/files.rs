@@ -1,0 +1,140 @@
+//! Output directories and files that are either complete or absent.
+
+use crate::error::{IoContext, Result, usage};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Checks that `out` can take a run: absent, an empty directory, or any
+/// directory with `force`. Creates nothing, so a run can refuse bad input
+/// before it writes anything.
+pub fn check_out_dir(out: Option<&Path>, force: bool) -> Result<()> {
+    let Some(dir) = out else { return Ok(()) };
+    if !dir.exists() {
+        return Ok(());
+    }
+    if !dir.is_dir() {
+        return Err(usage(format!(
+            "output path {} exists and is not a directory",
+            dir.display()
+        )));
+    }
+    let non_empty = std::fs::read_dir(dir)
+        .io(|| format!("cannot read {}", dir.display()))?
+        .next()
+        .is_some();
+    if non_empty && !force {
+        return Err(usage(format!(
+            "output directory {} is not empty (use --force to overwrite)",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Creates the output directory: `out` if given (checked again by
+/// [`check_out_dir`]), else a new `runs/run-NNNN` that no earlier run used.
+pub fn prepare_run_dir(out: Option<&Path>, force: bool) -> Result<PathBuf> {
+    check_out_dir(out, force)?;
+    match out {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).io(|| format!("cannot create {}", dir.display()))?;
+            Ok(dir.to_path_buf())
+        }
+        None => {
+            let root = Path::new("runs");
+            std::fs::create_dir_all(root).io(|| "cannot create runs/".into())?;
+            for k in 1..1_000_000 {
+                let dir = root.join(format!("run-{k:04}"));
+                match std::fs::create_dir(&dir) {
+                    Ok(()) => return Ok(dir),
+                    Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                    Err(e) => return Err(e).io(|| format!("cannot create {}", dir.display())),
+                }
+            }
+            Err(usage("no free run directory under runs/"))
+        }
+    }
+}
+
+/// Writes `name` in `dir` through a hidden temporary file renamed into place,
+/// so an interrupted run never leaves a half-written file under the real name.
+pub fn write_atomic(
+    dir: &Path,
+    name: &str,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
+    let tmp = dir.join(format!(".{name}.partial"));
+    let path = dir.join(name);
+    {
+        let file = std::fs::File::create(&tmp).io(|| format!("cannot create {}", tmp.display()))?;
+        let mut w = std::io::BufWriter::new(file);
+        fill(&mut w)
+            .and_then(|()| w.flush())
+            .io(|| format!("cannot write {}", tmp.display()))?;
+        w.get_ref().sync_all().ok();
+    }
+    std::fs::rename(&tmp, &path).io(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// Writes `value` as pretty JSON with a final newline, atomically. A
+/// `serde_json::Value` in between sorts every object's keys, so the file
+/// does not depend on the order of struct fields.
+pub fn write_json(dir: &Path, name: &str, value: &impl serde::Serialize) -> Result<()> {
+    let v = serde_json::to_value(value)
+        .map_err(|e| crate::StudyError::Numerical(format!("cannot encode {name}: {e}")))?;
+    write_atomic(dir, name, |w| {
+        serde_json::to_writer_pretty(&mut *w, &v)?;
+        writeln!(w)
+    })
+}
+
+/// Writes `value` as pretty JSON in its fields' order (no sorting).
+pub fn write_json_ordered(dir: &Path, name: &str, value: &impl serde::Serialize) -> Result<()> {
+    write_atomic(dir, name, |w| {
+        serde_json::to_writer_pretty(&mut *w, value)?;
+        writeln!(w)
+    })
+}
+
+/// Reads a JSON file into `T`; a missing or malformed file is a usage error
+/// naming it.
+pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| usage(format!("malformed {}: {e}", path.display())))
+}
+
+/// Reads a TOML config file into `T` (unknown keys are errors when `T`
+/// denies them); both failures are usage errors naming the file.
+pub fn read_config<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| usage(format!("cannot read config file {}: {e}", path.display())))?;
+    toml::from_str(&text).map_err(|e| {
+        usage(format!(
+            "malformed config file {}: {}",
+            path.display(),
+            e.message()
+        ))
+    })
+}
+
+/// Copies a directory tree.
+pub fn copy_dir(from: &Path, to: &Path) -> Result<()> {
+    std::fs::create_dir_all(to).io(|| format!("cannot create {}", to.display()))?;
+    for entry in std::fs::read_dir(from).io(|| format!("cannot read {}", from.display()))? {
+        let entry = entry.io(|| format!("cannot read {}", from.display()))?;
+        let target = to.join(entry.file_name());
+        let is_dir = entry
+            .file_type()
+            .io(|| format!("cannot read {}", entry.path().display()))?
+            .is_dir();
+        if is_dir {
+            copy_dir(&entry.path(), &target)?;
+        } else {
+            std::fs::copy(entry.path(), &target)
+                .io(|| format!("cannot copy {}", entry.path().display()))?;
+        }
+    }
+    Ok(())
+}

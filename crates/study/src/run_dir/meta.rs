@@ -1,0 +1,379 @@
+//! `run.json`: the typed metadata of a run directory, one shape per engine.
+//!
+//! The file holds a common head (`program`, `version`, `format_version`,
+//! `engine`, `command_line`) and the engine's own entries: every parameter
+//! after defaults (`parameters`), the kernel's exponents, work counters,
+//! why the run ended and its diagnostics. It is written with every object's
+//! keys sorted, so its bytes do not depend on the order of the fields here.
+
+use serde::{Deserialize, Serialize};
+use smolsed_kernel::{BuiltinKernel, GridSpec, Outputs};
+use smolsed_ode::{Init, Scheme, SolverOptions, Stats};
+
+/// The version of the `run.json` layout this library writes; readers
+/// accept files without it (written before it was introduced) as version 0.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// `run.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunMeta {
+    /// Always `smolsed`.
+    pub program: String,
+    /// The program version that wrote the run.
+    pub version: String,
+    /// The layout version of this file ([`FORMAT_VERSION`]).
+    #[serde(default)]
+    pub format_version: u32,
+    /// How the run was asked for (the command line, or a front end's
+    /// equivalent).
+    pub command_line: Vec<String>,
+    /// The engine's own entries, tagged by `engine`.
+    #[serde(flatten)]
+    pub engine: EngineMeta,
+}
+
+/// The engine-specific part of `run.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "engine", rename_all = "lowercase")]
+pub enum EngineMeta {
+    /// The rate equations.
+    Ode(OdeMeta),
+    /// The Marcus–Lushnikov Monte Carlo.
+    Mc(McMeta),
+    /// The rod-cluster simulation.
+    Particles(ParticleMeta),
+}
+
+/// The kernel's name and exponents λ (homogeneity) and ν (paper eq. 10).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KernelInfo {
+    /// `diffsed`, `constant`, `sum` or `product`.
+    pub name: String,
+    /// λ: K(ci, cj) = c^λ K(i, j).
+    pub lambda: f64,
+    /// ν of K(i, j) ~ i^μ j^ν for 1 ≪ i ≪ j.
+    pub nu: f64,
+}
+
+impl KernelInfo {
+    /// The exponents of a built-in kernel.
+    pub fn of(k: &BuiltinKernel) -> Self {
+        use smolsed_kernel::Kernel;
+        KernelInfo {
+            name: k.name().to_string(),
+            lambda: k.homogeneity(),
+            nu: k.nu(),
+        }
+    }
+}
+
+/// The ODE's parameters after defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OdeParameters {
+    /// The kernel with its parameters.
+    pub kernel: BuiltinKernel,
+    /// The initial distribution.
+    pub init: Init,
+    /// Total initial number per unit volume.
+    pub n0: f64,
+    /// The grid's layout.
+    pub grid: GridSpec,
+    /// Output times or s-values.
+    pub outputs: Outputs,
+    /// The birth-term scheme.
+    pub scheme: Scheme,
+    /// The integrator's settings.
+    pub solver: SolverOptions,
+}
+
+/// The grid a run ended on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GridInfo {
+    /// K: integer masses with a bin each.
+    pub exact_below: u64,
+    /// Geometric bins per decade above K.
+    pub bins_per_decade: u64,
+    /// The cap, if any.
+    pub max_mass: Option<f64>,
+    /// Whether the grid reached its cap.
+    pub capped: bool,
+    /// Bins at the end.
+    pub final_bins: usize,
+    /// Top edge at the end.
+    pub top: f64,
+    /// Length of the state vector.
+    pub unknowns: usize,
+    /// Cell pairs the right-hand side visits.
+    pub cell_pairs: usize,
+}
+
+/// The integrator used and its work counters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolverInfo {
+    /// `dopri54` or `rodas4`.
+    pub method: String,
+    /// The birth-term scheme.
+    pub scheme: Scheme,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Steps, rejections, RHS and Jacobian evaluations, wall times.
+    pub stats: Stats,
+}
+
+/// Conservation diagnostics of an ODE run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Conservation {
+    /// Largest |M1 + mass past the top − M1(0)| / M1(0) seen.
+    pub max_relative_mass_drift: f64,
+    /// Mass per unit volume formed past the grid's top, at the end.
+    pub mass_past_top: f64,
+    /// Number per unit volume formed past the top.
+    pub number_past_top: f64,
+    /// mass_past_top / M1(0).
+    pub mass_past_top_fraction: f64,
+}
+
+/// `run.json` of an ODE run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OdeMeta {
+    /// Every parameter after defaults.
+    pub parameters: OdeParameters,
+    /// The kernel's exponents.
+    pub kernel: KernelInfo,
+    /// The final grid.
+    pub grid: GridInfo,
+    /// The integrator and its counters.
+    pub solver: SolverInfo,
+    /// Why the run ended.
+    pub stop_reason: smolsed_ode::StopReason,
+    /// Outputs written.
+    pub outputs: usize,
+    /// Conservation diagnostics.
+    pub conservation: Conservation,
+    /// Physics caveats (instant gelation, …).
+    pub warnings: Vec<String>,
+}
+
+/// The Monte Carlo's parameters after defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct McParameters {
+    /// The kernel.
+    pub kernel: BuiltinKernel,
+    /// The initial distribution.
+    pub init: Init,
+    /// Total initial number per unit volume.
+    pub n0: f64,
+    /// The grid the distribution is binned on.
+    pub grid: GridSpec,
+    /// Output times or s-values.
+    pub outputs: Outputs,
+    /// Initial clusters per run, N.
+    pub particles: usize,
+    /// Independent runs.
+    pub runs: usize,
+    /// Seed of run 0 (run r: advanced by r jumps).
+    pub seed: u64,
+    /// A run stops below this many clusters.
+    pub min_clusters: usize,
+    /// V = N/n0.
+    pub volume: f64,
+}
+
+/// Work counters of an ensemble of Monte Carlo runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct McCounters {
+    /// Coagulation events, summed over runs.
+    pub events: u64,
+    /// Proposed pairs.
+    pub proposals: u64,
+    /// events / proposals.
+    pub acceptance_ratio: f64,
+    /// Wall time of the ensemble.
+    pub wall_seconds: f64,
+    /// events / wall_seconds.
+    pub events_per_second: f64,
+}
+
+/// `run.json` of a Monte Carlo ensemble.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct McMeta {
+    /// Every parameter after defaults.
+    pub parameters: McParameters,
+    /// The kernel's exponents.
+    pub kernel: KernelInfo,
+    /// Work counters.
+    pub counters: McCounters,
+    /// Why the runs ended.
+    pub stop_reason: smolsed_mc::StopReason,
+    /// Outputs written (reached by every run).
+    pub outputs: usize,
+    /// Why fewer outputs than asked were written, if so.
+    pub message: Option<String>,
+}
+
+/// The particle simulation's `kernel` entry: no kernel, its α.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParticleKernel {
+    /// Always `particles`.
+    pub name: String,
+    /// Fall-speed exponent α.
+    pub alpha: f64,
+}
+
+/// The particle simulation's parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParticleParameters {
+    /// Fall-speed exponent α (v = m^α / R_g).
+    pub alpha: f64,
+    /// Primary particles per run.
+    pub monomers: usize,
+    /// `rods` or `rosettes`.
+    pub monomer: smolsed_particles::Monomer,
+    /// Outputs at s = M2/M1 (monomer units).
+    pub s_values: Vec<f64>,
+    /// Independent runs.
+    pub runs: usize,
+    /// Seed of run 0.
+    pub seed: u64,
+    /// Number density (1).
+    pub n0: f64,
+    /// Volume of a run, monomers / n0.
+    pub volume: f64,
+    /// The grid the distribution is binned on.
+    pub grid: GridSpec,
+    /// No kernel: the simulation's α.
+    pub kernel: ParticleKernel,
+    /// Rod length per monomer mass unit (1 rods, 3 rosettes).
+    pub mass_unit: f64,
+    /// What `mass_unit` means for the files.
+    pub mass_unit_is: String,
+}
+
+/// Work counters of the particle simulation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParticleCounters {
+    /// Pairs proposed from the majorant.
+    pub proposals: u64,
+    /// Close approaches.
+    pub close_approaches: u64,
+    /// Approaches that hit.
+    pub collisions: u64,
+    /// collisions / close_approaches.
+    pub hit_fraction: f64,
+    /// Rod-pair crossings tested.
+    pub segment_tests: u64,
+    /// Wall time of this session (a resumed run counts its own).
+    pub wall_seconds_this_session: f64,
+}
+
+/// `run.json` of a particle ensemble.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParticleMeta {
+    /// Every parameter.
+    pub parameters: ParticleParameters,
+    /// Whether the run was resumed from a checkpoint.
+    pub resumed: bool,
+    /// Work counters summed over runs.
+    pub counters: ParticleCounters,
+    /// Outputs written.
+    pub outputs: usize,
+    /// What `samples.csv` and `images/` hold.
+    pub samples: String,
+}
+
+impl RunMeta {
+    /// A new `run.json` for `engine`, with the program's version.
+    pub fn new(command_line: Vec<String>, engine: EngineMeta) -> Self {
+        RunMeta {
+            program: "smolsed".into(),
+            version: crate::VERSION.into(),
+            format_version: FORMAT_VERSION,
+            command_line,
+            engine,
+        }
+    }
+
+    /// `ode`, `mc` or `particles`.
+    pub fn engine_name(&self) -> &'static str {
+        match self.engine {
+            EngineMeta::Ode(_) => "ode",
+            EngineMeta::Mc(_) => "mc",
+            EngineMeta::Particles(_) => "particles",
+        }
+    }
+
+    /// The run's kernel, if it has one (the particles have none).
+    pub fn kernel(&self) -> Option<&BuiltinKernel> {
+        match &self.engine {
+            EngineMeta::Ode(m) => Some(&m.parameters.kernel),
+            EngineMeta::Mc(m) => Some(&m.parameters.kernel),
+            EngineMeta::Particles(_) => None,
+        }
+    }
+
+    /// α of the run (the diffsed kernel's or the particles'), if any.
+    pub fn alpha(&self) -> Option<f64> {
+        match &self.engine {
+            EngineMeta::Particles(p) => Some(p.parameters.alpha),
+            _ => match self.kernel() {
+                Some(BuiltinKernel::Diffsed { alpha, .. }) => Some(*alpha),
+                _ => None,
+            },
+        }
+    }
+
+    /// The kernel's fractal dimension (diffsed), if any.
+    pub fn kernel_df(&self) -> Option<f64> {
+        match self.kernel() {
+            Some(BuiltinKernel::Diffsed { df, .. }) => Some(*df),
+            _ => None,
+        }
+    }
+
+    /// μ of the run's kernel (paper eq. 9 for diffsed; 0 for constant and
+    /// sum, 1 for product; 0 for the particles, which have no kernel).
+    pub fn mu(&self) -> f64 {
+        match self.kernel() {
+            Some(BuiltinKernel::Diffsed { alpha, df }) => {
+                smolsed_analysis::theory::diffsed_exponents(*alpha, *df).mu
+            }
+            Some(BuiltinKernel::Product) => 1.0,
+            _ => 0.0,
+        }
+    }
+
+    /// The grid's bins per decade.
+    pub fn bins_per_decade(&self) -> u64 {
+        match &self.engine {
+            EngineMeta::Ode(m) => m.parameters.grid.bins_per_decade,
+            EngineMeta::Mc(m) => m.parameters.grid.bins_per_decade,
+            EngineMeta::Particles(p) => p.parameters.grid.bins_per_decade,
+        }
+    }
+
+    /// The monomer of a particle run.
+    pub fn monomer(&self) -> Option<smolsed_particles::Monomer> {
+        match &self.engine {
+            EngineMeta::Particles(p) => Some(p.parameters.monomer),
+            _ => None,
+        }
+    }
+
+    /// The run's label in a legend: engine, monomer, α
+    /// (`particles (rods), α = 0.55`).
+    pub fn label(&self) -> String {
+        let alpha = self.alpha().map_or(String::new(), |a| format!(", α = {a}"));
+        match self.monomer() {
+            Some(m) => {
+                let m = match m {
+                    smolsed_particles::Monomer::Rods => "rods",
+                    smolsed_particles::Monomer::Rosettes => "rosettes",
+                };
+                format!("{} ({m}){alpha}", self.engine_name())
+            }
+            None => format!("{}{alpha}", self.engine_name()),
+        }
+    }
+}

@@ -1,0 +1,123 @@
+//! The run directory: what every engine writes, typed.
+//!
+//! | file | content | type |
+//! |---|---|---|
+//! | `run.json` | parameters after defaults, counters, diagnostics | [`RunMeta`] |
+//! | `moments.csv` | one row per output | [`Moments`] |
+//! | `distribution.csv` | one row per (output, bin) | [`DistributionTable`] |
+//! | `clusters.csv`, `projections.csv`, `samples.csv`, `images/` | particles only | [`ParticleTables`] |
+//!
+//! Files are written through temporary names and renamed into place, and
+//! `run.json` last, so an interrupted write leaves no file under its real
+//! name that looks complete.
+
+mod files;
+mod meta;
+mod tables;
+
+pub use files::{
+    check_out_dir, copy_dir, prepare_run_dir, read_config, read_json, write_atomic, write_json,
+    write_json_ordered,
+};
+pub use meta::*;
+pub use tables::{
+    ClusterTable, Csv, DistributionTable, MomentErrors, Moments, ProjectionTable, SampleTable,
+};
+
+use crate::error::{IoContext, Result, usage};
+use std::path::Path;
+
+/// The extra tables of a particle run.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ParticleTables {
+    /// Every cluster formed.
+    pub clusters: ClusterTable,
+    /// One random projection of every cluster at each output.
+    pub projections: ProjectionTable,
+    /// The rods of the largest clusters.
+    pub samples: SampleTable,
+    /// `images/`: PNG silhouettes of run 0's samples, `(file name, bytes)`
+    /// (empty for a run read back from a directory).
+    pub images: Vec<(String, Vec<u8>)>,
+}
+
+/// A run in memory: what an engine returns and a run directory holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunData {
+    /// `run.json`.
+    pub meta: RunMeta,
+    /// `moments.csv`.
+    pub moments: Moments,
+    /// `distribution.csv`.
+    pub distribution: DistributionTable,
+    /// The particle simulation's own files.
+    pub particles: Option<ParticleTables>,
+}
+
+impl RunData {
+    /// Writes the run's files into the existing directory `dir`, `run.json`
+    /// last.
+    pub fn write_files(&self, dir: &Path) -> Result<()> {
+        write_atomic(dir, "moments.csv", |w| self.moments.write(w))?;
+        write_atomic(dir, "distribution.csv", |w| self.distribution.write(w))?;
+        if let Some(p) = &self.particles {
+            write_atomic(dir, "clusters.csv", |w| p.clusters.write(w))?;
+            write_atomic(dir, "projections.csv", |w| p.projections.write(w))?;
+            write_atomic(dir, "samples.csv", |w| p.samples.write(w))?;
+            let images = dir.join("images");
+            std::fs::create_dir_all(&images)
+                .io(|| format!("cannot create {}", images.display()))?;
+            for (name, png) in &p.images {
+                write_atomic(&images, name, |w| w.write_all(png))?;
+            }
+        }
+        write_json(dir, "run.json", &self.meta)
+    }
+
+    /// Writes the run into `out` (absent or empty, or any directory with
+    /// `force`), or into a new `runs/run-NNNN`; returns the directory.
+    pub fn save(&self, out: Option<&Path>, force: bool) -> Result<std::path::PathBuf> {
+        let dir = prepare_run_dir(out, force)?;
+        self.write_files(&dir)?;
+        Ok(dir)
+    }
+
+    /// Reads a run directory written by any engine.
+    pub fn load(dir: &Path) -> Result<Self> {
+        let meta_path = dir.join("run.json");
+        if !meta_path.is_file() {
+            return Err(usage(format!(
+                "{} is not a run directory (no run.json)",
+                dir.display()
+            )));
+        }
+        let meta: RunMeta = read_json(&meta_path)?;
+        let moments = Moments::read(&dir.join("moments.csv"))?;
+        let distribution = DistributionTable::read(&dir.join("distribution.csv"))?;
+        let particles = if dir.join("clusters.csv").is_file() {
+            let read_or_default = |name: &str| dir.join(name).is_file();
+            Some(ParticleTables {
+                clusters: ClusterTable::read(&dir.join("clusters.csv"))?,
+                projections: if read_or_default("projections.csv") {
+                    ProjectionTable::read(&dir.join("projections.csv"))?
+                } else {
+                    ProjectionTable::default()
+                },
+                samples: if read_or_default("samples.csv") {
+                    SampleTable::read(&dir.join("samples.csv"))?
+                } else {
+                    SampleTable::default()
+                },
+                images: Vec::new(),
+            })
+        } else {
+            None
+        };
+        Ok(RunData {
+            meta,
+            moments,
+            distribution,
+            particles,
+        })
+    }
+}

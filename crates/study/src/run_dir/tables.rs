@@ -1,0 +1,611 @@
+//! The tables of a run directory, column by column, with their CSV writers
+//! (the exact formats of the files) and readers (by column name, so a file
+//! with its columns in another order, or with more columns, reads the same).
+
+use crate::error::{Result, usage};
+use std::io::Write;
+use std::path::Path;
+
+/// `moments.csv`: one row per output. Every engine writes `t,m0,m1,m2,s`
+/// (time, number, mass and second moment per unit volume, s = M2/M1); the
+/// ODE adds `m3,lost_mass` (third moment, mass formed past the grid's top),
+/// the ensembles (MC, particles) the standard errors over runs
+/// `m0_se,m1_se,m2_se,s_se,t_se`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Moments {
+    /// Time of each output.
+    pub t: Vec<f64>,
+    /// M0, the number of clusters per unit volume.
+    pub m0: Vec<f64>,
+    /// M1, the mass per unit volume.
+    pub m1: Vec<f64>,
+    /// M2.
+    pub m2: Vec<f64>,
+    /// s = M2/M1 (the ensembles: the mean over runs of each run's s).
+    pub s: Vec<f64>,
+    /// M3 (ODE).
+    pub m3: Option<Vec<f64>>,
+    /// Mass per unit volume formed past the grid's top (ODE).
+    pub lost_mass: Option<Vec<f64>>,
+    /// Standard errors over runs (ensembles).
+    pub se: Option<MomentErrors>,
+}
+
+/// Standard errors of the ensemble means of [`Moments`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MomentErrors {
+    /// Of M0.
+    pub m0: Vec<f64>,
+    /// Of M1.
+    pub m1: Vec<f64>,
+    /// Of M2.
+    pub m2: Vec<f64>,
+    /// Of s.
+    pub s: Vec<f64>,
+    /// Of the time at which each output (s-value) was reached.
+    pub t: Vec<f64>,
+}
+
+/// `distribution.csv`: one row per (output, bin): `t,bin,m_lo,m_hi,m,count,density`
+/// (bin edges and pivot in monomer masses, number per unit volume in the
+/// bin, and per unit mass), then `mean_mass` (ODE: the mean mass of the
+/// clusters in the bin) or `count_se` (ensembles: standard error of count).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DistributionTable {
+    /// Time of the output each row belongs to.
+    pub t: Vec<f64>,
+    /// Bin index on the run's grid.
+    pub bin: Vec<usize>,
+    /// Lower edge.
+    pub m_lo: Vec<f64>,
+    /// Upper edge.
+    pub m_hi: Vec<f64>,
+    /// Pivot (bin centre).
+    pub m: Vec<f64>,
+    /// Number per unit volume in the bin.
+    pub count: Vec<f64>,
+    /// count / (m_hi − m_lo).
+    pub density: Vec<f64>,
+    /// Mean mass of the bin's clusters (ODE).
+    pub mean_mass: Option<Vec<f64>>,
+    /// Standard error of count over runs (ensembles).
+    pub count_se: Option<Vec<f64>>,
+}
+
+/// `clusters.csv` (particles): every cluster formed,
+/// `run,t,mass,rods,rg,r_enc,parent_a,parent_b` (mass, radii and the parents'
+/// masses in rod length).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ClusterTable {
+    /// Run of the ensemble.
+    pub run: Vec<usize>,
+    /// Time of the collision that formed it.
+    pub t: Vec<f64>,
+    /// Total rod length.
+    pub mass: Vec<f64>,
+    /// Number of rods.
+    pub rods: Vec<usize>,
+    /// Radius of gyration.
+    pub rg: Vec<f64>,
+    /// Enclosing radius about the centre of mass.
+    pub r_enc: Vec<f64>,
+    /// Mass of the first parent.
+    pub parent_a: Vec<f64>,
+    /// Mass of the second parent.
+    pub parent_b: Vec<f64>,
+}
+
+/// `projections.csv` (particles): one random projection of every cluster
+/// present at each output, `run,t,cluster,mass,d_max,d_width,aspect` (D, D_w ⊥
+/// D, D_w/D; lengths in rod length).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ProjectionTable {
+    /// Run of the ensemble.
+    pub run: Vec<usize>,
+    /// Time of the output.
+    pub t: Vec<f64>,
+    /// Index of the cluster among the live ones at that output.
+    pub cluster: Vec<usize>,
+    /// Mass in rod length.
+    pub mass: Vec<f64>,
+    /// Maximum dimension D of the projected image.
+    pub d_max: Vec<f64>,
+    /// Extent D_w perpendicular to D.
+    pub d_width: Vec<f64>,
+    /// D_w/D (0 for a point).
+    pub aspect: Vec<f64>,
+}
+
+/// `samples.csv` (particles): rod end points of the largest clusters,
+/// `run,t,cluster,mass,rod,x1,y1,z1,x2,y2,z2`, in the frame of their
+/// projection in `projections.csv`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SampleTable {
+    /// Run of the ensemble.
+    pub run: Vec<usize>,
+    /// Time of the output.
+    pub t: Vec<f64>,
+    /// Index of the cluster (joins with `projections.csv`).
+    pub cluster: Vec<usize>,
+    /// Its mass in rod length.
+    pub mass: Vec<f64>,
+    /// Index of the rod in the cluster.
+    pub rod: Vec<usize>,
+    /// First end (x, y, z).
+    pub a: Vec<[f64; 3]>,
+    /// Second end.
+    pub b: Vec<[f64; 3]>,
+}
+
+impl Moments {
+    /// Number of outputs.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// True with no outputs.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// `(name, column)` in the file's order.
+    pub fn columns(&self) -> Vec<(&'static str, &[f64])> {
+        let mut c: Vec<(&'static str, &[f64])> = vec![
+            ("t", &self.t),
+            ("m0", &self.m0),
+            ("m1", &self.m1),
+            ("m2", &self.m2),
+            ("s", &self.s),
+        ];
+        if let Some(m3) = &self.m3 {
+            c.push(("m3", m3));
+        }
+        if let Some(l) = &self.lost_mass {
+            c.push(("lost_mass", l));
+        }
+        if let Some(se) = &self.se {
+            c.extend([
+                ("m0_se", &se.m0[..]),
+                ("m1_se", &se.m1),
+                ("m2_se", &se.m2),
+                ("s_se", &se.s),
+                ("t_se", &se.t),
+            ]);
+        }
+        c
+    }
+
+    /// Writes `moments.csv`.
+    pub fn write(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        let cols = self.columns();
+        writeln!(
+            w,
+            "{}",
+            cols.iter().map(|c| c.0).collect::<Vec<_>>().join(",")
+        )?;
+        for r in 0..self.len() {
+            for (k, (name, col)) in cols.iter().enumerate() {
+                if k > 0 {
+                    w.write_all(b",")?;
+                }
+                // means and moments to 13 digits; errors and the lost mass to 7
+                if name.ends_with("_se") || *name == "lost_mass" {
+                    write!(w, "{:.6e}", col[r])?;
+                } else {
+                    write!(w, "{:.12e}", col[r])?;
+                }
+            }
+            writeln!(w)?;
+        }
+        Ok(())
+    }
+
+    /// Reads `moments.csv` by column name.
+    pub fn read(path: &Path) -> Result<Self> {
+        let t = Csv::read(path)?;
+        let se = if t.has("m0_se") {
+            Some(MomentErrors {
+                m0: t.f64("m0_se")?,
+                m1: t.f64("m1_se")?,
+                m2: t.f64("m2_se")?,
+                s: t.f64("s_se")?,
+                t: t.f64("t_se")?,
+            })
+        } else {
+            None
+        };
+        Ok(Moments {
+            t: t.f64("t")?,
+            m0: t.f64("m0")?,
+            m1: t.f64("m1")?,
+            m2: t.f64("m2")?,
+            s: t.f64("s")?,
+            m3: t.f64_opt("m3")?,
+            lost_mass: t.f64_opt("lost_mass")?,
+            se,
+        })
+    }
+}
+
+impl DistributionTable {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// True with no rows.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Appends one row.
+    pub fn push(&mut self, t: f64, bin: usize, bin_def: &smolsed_kernel::Bin, count: f64) {
+        self.t.push(t);
+        self.bin.push(bin);
+        self.m_lo.push(bin_def.lo);
+        self.m_hi.push(bin_def.hi);
+        self.m.push(bin_def.pivot);
+        self.count.push(count);
+        self.density.push(count / bin_def.width());
+    }
+
+    /// The numeric columns `(name, column)` in the file's order (`bin` as f64).
+    pub fn columns(&self) -> Vec<(&'static str, Vec<f64>)> {
+        let mut c = vec![
+            ("t", self.t.clone()),
+            ("bin", self.bin.iter().map(|&b| b as f64).collect()),
+            ("m_lo", self.m_lo.clone()),
+            ("m_hi", self.m_hi.clone()),
+            ("m", self.m.clone()),
+            ("count", self.count.clone()),
+            ("density", self.density.clone()),
+        ];
+        if let Some(v) = &self.mean_mass {
+            c.push(("mean_mass", v.clone()));
+        }
+        if let Some(v) = &self.count_se {
+            c.push(("count_se", v.clone()));
+        }
+        c
+    }
+
+    /// Writes `distribution.csv`.
+    pub fn write(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        let extra = match (&self.mean_mass, &self.count_se) {
+            (Some(_), _) => ",mean_mass",
+            (None, Some(_)) => ",count_se",
+            (None, None) => "",
+        };
+        writeln!(w, "t,bin,m_lo,m_hi,m,count,density{extra}")?;
+        for r in 0..self.len() {
+            write!(
+                w,
+                "{:.12e},{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e}",
+                self.t[r],
+                self.bin[r],
+                self.m_lo[r],
+                self.m_hi[r],
+                self.m[r],
+                self.count[r],
+                self.density[r]
+            )?;
+            if let Some(v) = &self.mean_mass {
+                write!(w, ",{:.12e}", v[r])?;
+            } else if let Some(v) = &self.count_se {
+                write!(w, ",{:.6e}", v[r])?;
+            }
+            writeln!(w)?;
+        }
+        Ok(())
+    }
+
+    /// Reads `distribution.csv` by column name.
+    pub fn read(path: &Path) -> Result<Self> {
+        let t = Csv::read(path)?;
+        Ok(DistributionTable {
+            t: t.f64("t")?,
+            bin: t.usize("bin")?,
+            m_lo: t.f64("m_lo")?,
+            m_hi: t.f64("m_hi")?,
+            m: t.f64("m")?,
+            count: t.f64("count")?,
+            density: t.f64("density")?,
+            mean_mass: t.f64_opt("mean_mass")?,
+            count_se: t.f64_opt("count_se")?,
+        })
+    }
+
+    /// The rows grouped by output time, in file order, as the analysis
+    /// crate's distributions (`m` is the bins' mean mass where known, else
+    /// the pivot).
+    pub fn by_output(&self) -> Vec<smolsed_analysis::Distribution> {
+        let mut out: Vec<smolsed_analysis::Distribution> = Vec::new();
+        for r in 0..self.len() {
+            let m = match &self.mean_mass {
+                Some(v) if v[r].is_finite() => v[r],
+                _ => self.m[r],
+            };
+            let bin = smolsed_analysis::BinCount {
+                lo: self.m_lo[r],
+                hi: self.m_hi[r],
+                m,
+                count: self.count[r],
+            };
+            match out.last_mut() {
+                Some(d) if d.t == self.t[r] => d.bins.push(bin),
+                _ => out.push(smolsed_analysis::Distribution {
+                    t: self.t[r],
+                    bins: vec![bin],
+                }),
+            }
+        }
+        out
+    }
+}
+
+impl ClusterTable {
+    /// Number of clusters.
+    pub fn len(&self) -> usize {
+        self.run.len()
+    }
+
+    /// True with no clusters.
+    pub fn is_empty(&self) -> bool {
+        self.run.is_empty()
+    }
+
+    /// Appends one record of run `run`.
+    pub fn push(&mut self, run: usize, c: &smolsed_particles::ClusterRecord) {
+        self.run.push(run);
+        self.t.push(c.t);
+        self.mass.push(c.mass);
+        self.rods.push(c.rods);
+        self.rg.push(c.rg);
+        self.r_enc.push(c.r_enc);
+        self.parent_a.push(c.parents.0);
+        self.parent_b.push(c.parents.1);
+    }
+
+    /// Writes `clusters.csv`.
+    pub fn write(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        writeln!(w, "run,t,mass,rods,rg,r_enc,parent_a,parent_b")?;
+        for r in 0..self.len() {
+            writeln!(
+                w,
+                "{},{:.9e},{},{},{:.9e},{:.9e},{},{}",
+                self.run[r],
+                self.t[r],
+                self.mass[r],
+                self.rods[r],
+                self.rg[r],
+                self.r_enc[r],
+                self.parent_a[r],
+                self.parent_b[r]
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Reads `clusters.csv` by column name. Only `run`, `mass` and `rg` are
+    /// required (what the fractal dimension needs), so records made
+    /// elsewhere can be analysed; a missing column reads as NaN (0 rods).
+    pub fn read(path: &Path) -> Result<Self> {
+        let t = Csv::read(path)?;
+        let n = t.rows();
+        let nan = || vec![f64::NAN; n];
+        Ok(ClusterTable {
+            run: t.usize("run")?,
+            t: t.f64_opt("t")?.unwrap_or_else(nan),
+            mass: t.f64("mass")?,
+            rods: if t.has("rods") {
+                t.usize("rods")?
+            } else {
+                vec![0; n]
+            },
+            rg: t.f64("rg")?,
+            r_enc: t.f64_opt("r_enc")?.unwrap_or_else(nan),
+            parent_a: t.f64_opt("parent_a")?.unwrap_or_else(nan),
+            parent_b: t.f64_opt("parent_b")?.unwrap_or_else(nan),
+        })
+    }
+
+    /// The records as the analysis crate's (run, mass, R_g).
+    pub fn records(&self) -> Vec<smolsed_analysis::ClusterRecord> {
+        (0..self.len())
+            .map(|r| smolsed_analysis::ClusterRecord {
+                run: self.run[r],
+                mass: self.mass[r],
+                rg: self.rg[r],
+            })
+            .collect()
+    }
+}
+
+impl ProjectionTable {
+    /// Number of projections.
+    pub fn len(&self) -> usize {
+        self.run.len()
+    }
+
+    /// True with no projections.
+    pub fn is_empty(&self) -> bool {
+        self.run.is_empty()
+    }
+
+    /// Writes `projections.csv`.
+    pub fn write(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        writeln!(w, "run,t,cluster,mass,d_max,d_width,aspect")?;
+        for r in 0..self.len() {
+            writeln!(
+                w,
+                "{},{:.9e},{},{},{:.9e},{:.9e},{:.9e}",
+                self.run[r],
+                self.t[r],
+                self.cluster[r],
+                self.mass[r],
+                self.d_max[r],
+                self.d_width[r],
+                self.aspect[r]
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Reads `projections.csv` by column name.
+    pub fn read(path: &Path) -> Result<Self> {
+        let t = Csv::read(path)?;
+        Ok(ProjectionTable {
+            run: t.usize("run")?,
+            t: t.f64("t")?,
+            cluster: t.usize("cluster")?,
+            mass: t.f64("mass")?,
+            d_max: t.f64("d_max")?,
+            d_width: t.f64("d_width")?,
+            aspect: t.f64("aspect")?,
+        })
+    }
+}
+
+impl SampleTable {
+    /// Number of rods.
+    pub fn len(&self) -> usize {
+        self.run.len()
+    }
+
+    /// True with no rods.
+    pub fn is_empty(&self) -> bool {
+        self.run.is_empty()
+    }
+
+    /// Writes `samples.csv`.
+    pub fn write(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        writeln!(w, "run,t,cluster,mass,rod,x1,y1,z1,x2,y2,z2")?;
+        for r in 0..self.len() {
+            let [x1, y1, z1] = self.a[r];
+            let [x2, y2, z2] = self.b[r];
+            writeln!(
+                w,
+                "{},{:.9e},{},{},{},{x1:.9e},{y1:.9e},{z1:.9e},{x2:.9e},{y2:.9e},{z2:.9e}",
+                self.run[r], self.t[r], self.cluster[r], self.mass[r], self.rod[r]
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Reads `samples.csv` by column name.
+    pub fn read(path: &Path) -> Result<Self> {
+        let t = Csv::read(path)?;
+        let (x1, y1, z1) = (t.f64("x1")?, t.f64("y1")?, t.f64("z1")?);
+        let (x2, y2, z2) = (t.f64("x2")?, t.f64("y2")?, t.f64("z2")?);
+        Ok(SampleTable {
+            run: t.usize("run")?,
+            t: t.f64("t")?,
+            cluster: t.usize("cluster")?,
+            mass: t.f64("mass")?,
+            rod: t.usize("rod")?,
+            a: (0..x1.len()).map(|k| [x1[k], y1[k], z1[k]]).collect(),
+            b: (0..x2.len()).map(|k| [x2[k], y2[k], z2[k]]).collect(),
+        })
+    }
+}
+
+/// A CSV file read whole: its header and its records as text, columns
+/// looked up by name.
+pub struct Csv {
+    path: std::path::PathBuf,
+    headers: Vec<String>,
+    records: Vec<csv::StringRecord>,
+}
+
+impl Csv {
+    /// Reads `path`; a missing file or a malformed record is a usage error
+    /// naming the file (and the data line).
+    pub fn read(path: &Path) -> Result<Self> {
+        let mut reader = csv::Reader::from_path(path)
+            .map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
+        let headers = reader
+            .headers()
+            .map_err(|e| usage(format!("malformed {}: {e}", path.display())))?
+            .iter()
+            .map(String::from)
+            .collect();
+        let records = reader
+            .records()
+            .collect::<std::result::Result<Vec<_>, _>>()
+            .map_err(|e| usage(format!("malformed {}: {e}", path.display())))?;
+        Ok(Csv {
+            path: path.to_path_buf(),
+            headers,
+            records,
+        })
+    }
+
+    /// Whether the file has a column `name`.
+    pub fn has(&self, name: &str) -> bool {
+        self.headers.iter().any(|h| h == name)
+    }
+
+    /// Number of data rows.
+    pub fn rows(&self) -> usize {
+        self.records.len()
+    }
+
+    fn index(&self, name: &str) -> Result<usize> {
+        self.headers
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| usage(format!("{} has no column '{name}'", self.path.display())))
+    }
+
+    /// The text of column `name`, row by row.
+    pub fn text(&self, name: &str) -> Result<Vec<&str>> {
+        let i = self.index(name)?;
+        Ok(self
+            .records
+            .iter()
+            .map(|r| r.get(i).unwrap_or(""))
+            .collect())
+    }
+
+    fn parse<T: std::str::FromStr + Clone>(&self, name: &str, empty: Option<T>) -> Result<Vec<T>> {
+        let i = self.index(name)?;
+        self.records
+            .iter()
+            .enumerate()
+            .map(|(line, r)| {
+                let v = r.get(i).unwrap_or("");
+                if v.is_empty()
+                    && let Some(e) = &empty
+                {
+                    return Ok(e.clone());
+                }
+                v.parse::<T>().map_err(|_| {
+                    usage(format!(
+                        "malformed {} at data line {}",
+                        self.path.display(),
+                        line + 1
+                    ))
+                })
+            })
+            .collect()
+    }
+
+    /// Column `name` as numbers (an empty field reads as NaN).
+    pub fn f64(&self, name: &str) -> Result<Vec<f64>> {
+        self.parse(name, Some(f64::NAN))
+    }
+
+    /// Column `name` as numbers if the file has it.
+    pub fn f64_opt(&self, name: &str) -> Result<Option<Vec<f64>>> {
+        if self.has(name) {
+            self.f64(name).map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// Column `name` as non-negative integers.
+    pub fn usize(&self, name: &str) -> Result<Vec<usize>> {
+        self.parse(name, None)
+    }
+}

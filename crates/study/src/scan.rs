@@ -1,0 +1,627 @@
+//! Scans: one engine over a grid of α (and d_f, bins per decade), each point
+//! a normal run directory `DIR/alpha-0.550[-df-2.200][-b40]/` analysed in
+//! place, and `DIR/summary.csv` with one row per point.
+//!
+//! A point is complete when its `point.json` (its summary row) exists; a
+//! scan run again skips complete points, resumes interrupted particle points
+//! from their checkpoints and redoes anything else half-written. A shard
+//! runs the points with index ≡ i (mod n) only, and [`merge`] assembles the
+//! shards' directories into the scan that one machine would have written.
+
+use crate::engines::particles::{self, Progress, Start};
+use crate::error::{IoContext, Result, StudyError, usage};
+use crate::pipeline::{Windows, analyze_dir};
+use crate::problem::{McProblem, OdeProblem, ParticleProblem, RunOptions};
+use crate::run_dir::{copy_dir, read_json, write_atomic, write_json_ordered};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+/// The engine a scan runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Engine {
+    /// The rate equations.
+    Ode,
+    /// The Monte Carlo.
+    Mc,
+    /// The particle simulation.
+    Particles,
+}
+
+impl Engine {
+    /// Parses `ode`, `mc` or `particles`.
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "ode" => Ok(Engine::Ode),
+            "mc" => Ok(Engine::Mc),
+            "particles" => Ok(Engine::Particles),
+            other => Err(usage(format!(
+                "unknown engine '{other}' (expected ode, mc or particles)"
+            ))),
+        }
+    }
+
+    /// The name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Engine::Ode => "ode",
+            Engine::Mc => "mc",
+            Engine::Particles => "particles",
+        }
+    }
+}
+
+/// What a scan computes (a shard differs only in `shard`): `scan.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scan {
+    /// Always `smolsed`.
+    pub program: String,
+    /// The program version.
+    pub version: String,
+    /// The engine.
+    pub engine: Engine,
+    /// The α of the points.
+    pub alpha: Vec<f64>,
+    /// The d_f of the points (ODE, MC), if scanned.
+    pub df: Option<Vec<f64>>,
+    /// The bins per decade of the points (ODE, MC), if scanned.
+    pub bins_per_decade: Option<Vec<u64>>,
+    /// The engine's options shared by every point.
+    pub options: RunOptions,
+    /// The analysis windows of every point.
+    pub windows: Windows,
+    /// The points' names, in order.
+    pub points: Vec<String>,
+    /// `(i, n)` for a shard.
+    pub shard: Option<(usize, usize)>,
+}
+
+/// One point of the scan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// Directory name.
+    pub name: String,
+    /// α.
+    pub alpha: f64,
+    /// d_f, if scanned.
+    pub df: Option<f64>,
+    /// Bins per decade, if scanned.
+    pub bins: Option<u64>,
+}
+
+/// A point's summary row, stored as its `point.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// The point's name.
+    pub point: String,
+    /// α.
+    pub alpha: f64,
+    /// The kernel's d_f (ODE, MC) or the measured one (particles).
+    pub df: Option<f64>,
+    /// The measured d_f's bootstrap error (particles).
+    pub df_err: Option<f64>,
+    /// Bins per decade of the grid.
+    pub bins_per_decade: Option<u64>,
+    /// τ.
+    pub tau: Option<f64>,
+    /// Its error.
+    pub tau_err: Option<f64>,
+    /// `power-law` or `bell`.
+    pub small_x_shape: Option<String>,
+    /// θ of the tail.
+    pub theta: Option<f64>,
+    /// δ of the tail.
+    pub delta: Option<f64>,
+    /// λ of the growth law.
+    pub lambda_growth: Option<f64>,
+    /// τ predicted from the growth law.
+    pub tau_predicted: Option<f64>,
+    /// Collapse spread.
+    pub collapse_spread: Option<f64>,
+    /// Large-D aspect ratio (particles).
+    pub aspect_ratio: Option<f64>,
+    /// Its error.
+    pub aspect_ratio_err: Option<f64>,
+    /// Wall time of the point.
+    pub wall_seconds: f64,
+    /// Why the point has no results (it cannot evolve), empty otherwise.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub note: String,
+}
+
+/// The columns of `summary.csv`, in order.
+pub const SUMMARY_HEADER: &str = "point,alpha,df,df_err,bins_per_decade,tau,tau_err,small_x_shape,theta,delta,lambda_growth,tau_predicted,collapse_spread,aspect_ratio,aspect_ratio_err,wall_seconds,note";
+
+impl Scan {
+    /// A scan of `engine` over the given axes; the options must not set α,
+    /// d_f or bins per decade when those are scanned.
+    pub fn new(
+        engine: Engine,
+        alpha: Vec<f64>,
+        df: Option<Vec<f64>>,
+        bins_per_decade: Option<Vec<u64>>,
+        options: RunOptions,
+        windows: Windows,
+        shard: Option<(usize, usize)>,
+    ) -> Result<Self> {
+        if let Some(a) = alpha.iter().find(|a| !(**a > 0.0 && **a <= 1.0)) {
+            return Err(crate::invalid(
+                "alpha",
+                format!("values must lie in (0, 1], got {a}"),
+            ));
+        }
+        if engine == Engine::Particles && (df.is_some() || bins_per_decade.is_some()) {
+            let param = if df.is_some() {
+                "df"
+            } else {
+                "bins_per_decade"
+            };
+            return Err(crate::invalid(
+                param,
+                "is scanned for the ode and mc engines only (particles measure d_f)",
+            ));
+        }
+        if let Some((i, n)) = shard
+            && (n == 0 || i >= n)
+        {
+            return Err(crate::invalid(
+                "shard",
+                format!("must be i/n with 0 ≤ i < n, got {i}/{n}"),
+            ));
+        }
+        windows.check()?;
+        let mut scan = Scan {
+            program: "smolsed".into(),
+            version: crate::VERSION.into(),
+            engine,
+            alpha,
+            df,
+            bins_per_decade,
+            options,
+            windows,
+            points: Vec::new(),
+            shard,
+        };
+        scan.points = scan.grid().iter().map(|p| p.name.clone()).collect();
+        // every point must validate before anything runs
+        for p in scan.grid() {
+            scan.check_point(&p)?;
+        }
+        Ok(scan)
+    }
+
+    /// Every point, α outermost.
+    pub fn grid(&self) -> Vec<Point> {
+        let dfs: Vec<Option<f64>> = match &self.df {
+            Some(v) => v.iter().map(|&d| Some(d)).collect(),
+            None => vec![None],
+        };
+        let bins: Vec<Option<u64>> = match &self.bins_per_decade {
+            Some(v) => v.iter().map(|&b| Some(b)).collect(),
+            None => vec![None],
+        };
+        let mut out = Vec::new();
+        for &alpha in &self.alpha {
+            for &df in &dfs {
+                for &b in &bins {
+                    let mut name = format!("alpha-{alpha:.3}");
+                    if let Some(d) = df {
+                        name += &format!("-df-{d:.3}");
+                    }
+                    if let Some(b) = b {
+                        name += &format!("-b{b}");
+                    }
+                    out.push(Point {
+                        name,
+                        alpha,
+                        df,
+                        bins: b,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// The scan without its shard: what shards of one scan share.
+    pub fn unsharded(&self) -> Scan {
+        Scan {
+            shard: None,
+            ..self.clone()
+        }
+    }
+
+    /// The options of one point.
+    pub fn options_of(&self, p: &Point) -> RunOptions {
+        RunOptions {
+            alpha: Some(p.alpha),
+            df: p.df.or(self.options.df),
+            bins_per_decade: p.bins.or(self.options.bins_per_decade),
+            ..self.options.clone()
+        }
+    }
+
+    fn check_point(&self, p: &Point) -> Result<()> {
+        let o = self.options_of(p);
+        let r = match self.engine {
+            Engine::Ode => OdeProblem::resolve(&o).map(|_| ()),
+            Engine::Mc => McProblem::resolve(&o).map(|_| ()),
+            Engine::Particles => ParticleProblem::resolve(&o).map(|_| ()),
+        };
+        r.map_err(|e| e.context(format!("point {}", p.name)))
+    }
+
+    /// The points this scan (or shard) runs.
+    pub fn mine(&self) -> Vec<Point> {
+        self.grid()
+            .into_iter()
+            .enumerate()
+            .filter(|(k, _)| self.shard.is_none_or(|(i, n)| k % n == i))
+            .map(|(_, p)| p)
+            .collect()
+    }
+}
+
+/// How a scan reports on its points.
+pub struct ScanControl<'a> {
+    /// Set to make particle points checkpoint and stop.
+    pub stop: &'a AtomicBool,
+    /// `(point, message)` now and then from the points' threads.
+    pub progress: &'a (dyn Fn(&str, String) + Sync),
+    /// `(point, message)` once when a point is done.
+    pub done: &'a (dyn Fn(&str) + Sync),
+}
+
+/// What a scan run ended with.
+#[derive(Debug)]
+pub struct ScanOutcome {
+    /// The rows of the points that finished (or were already complete).
+    pub rows: Vec<Row>,
+    /// The points that failed, with their errors.
+    pub failed: Vec<(String, StudyError)>,
+    /// Whether a particle point stopped with a checkpoint.
+    pub interrupted: bool,
+    /// The points that cannot evolve, with the reason (recorded in
+    /// `summary.csv`, not failures).
+    pub skipped: Vec<(String, String)>,
+}
+
+/// Creates the scan directory, or checks that it holds this same scan.
+fn open_scan_dir(dir: &Path, scan: &Scan) -> Result<()> {
+    if dir.join("scan.json").is_file() {
+        let old = read_scan(dir)?;
+        if old != *scan {
+            return Err(usage(format!(
+                "{} holds a different scan (compare its scan.json); choose another --out",
+                dir.display()
+            )));
+        }
+        return Ok(());
+    }
+    refuse_taken(dir, "holds no scan")?;
+    std::fs::create_dir_all(dir).io(|| format!("cannot create {}", dir.display()))?;
+    write_json_ordered(dir, "scan.json", scan)
+}
+
+/// Scans and merges never overwrite: a directory that exists must be empty.
+fn refuse_taken(dir: &Path, why: &str) -> Result<()> {
+    if !dir.is_dir() {
+        return crate::run_dir::check_out_dir(Some(dir), false);
+    }
+    crate::run_dir::check_out_dir(Some(dir), false).map_err(|_| {
+        usage(format!(
+            "{} is not empty and {why}; choose another --out",
+            dir.display()
+        ))
+    })
+}
+
+/// Reads `DIR/scan.json`.
+pub fn read_scan(dir: &Path) -> Result<Scan> {
+    let path = dir.join("scan.json");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| usage(format!("{} is not a scan directory: {e}", dir.display())))?;
+    serde_json::from_str(&text).map_err(|e| usage(format!("{} is damaged: {e}", path.display())))
+}
+
+/// Runs a scan (or its shard) into `dir`, points in parallel, and writes
+/// `summary.csv`. Failed points are reported in the outcome, not raised.
+pub fn run_scan(scan: &Scan, dir: &Path, ctl: &ScanControl) -> Result<ScanOutcome> {
+    open_scan_dir(dir, scan)?;
+    let mine = scan.mine();
+    let results: Vec<(String, Result<Row>)> = mine
+        .par_iter()
+        .map(|p| {
+            let r = run_point(scan, p, dir, ctl);
+            (ctl.done)(&p.name);
+            (p.name.clone(), r)
+        })
+        .collect();
+    let mut out = ScanOutcome {
+        rows: Vec::new(),
+        failed: Vec::new(),
+        interrupted: false,
+        skipped: Vec::new(),
+    };
+    for (name, r) in results {
+        match r {
+            Ok(row) => {
+                if !row.note.is_empty() {
+                    out.skipped.push((name, row.note.clone()));
+                }
+                out.rows.push(row);
+            }
+            Err(StudyError::Interrupted(_)) => out.interrupted = true,
+            Err(e) => out.failed.push((name, e)),
+        }
+    }
+    write_summary(dir, &scan.points, &out.rows)?;
+    Ok(out)
+}
+
+/// Whether an engine error means the point cannot evolve at all (the
+/// kernel vanishes on the initial distribution, every cluster falls at the
+/// same speed): such a point is recorded with its reason, not failed.
+fn cannot_evolve(e: &StudyError) -> Option<String> {
+    let m = e.to_string();
+    (m.contains("the collision rate is zero") || m.contains("falls at the same speed")).then_some(m)
+}
+
+/// Runs (or skips, or resumes) one point and analyses it.
+fn run_point(scan: &Scan, p: &Point, root: &Path, ctl: &ScanControl) -> Result<Row> {
+    let dir = root.join(&p.name);
+    let done = dir.join("point.json");
+    if done.is_file()
+        && let Ok(row) = read_json::<Row>(&done)
+    {
+        return Ok(row);
+    }
+    let started = Instant::now();
+    let resumable = scan.engine == Engine::Particles && particles::has_checkpoint(&dir);
+    if dir.exists() && !resumable {
+        std::fs::remove_dir_all(&dir)
+            .io(|| format!("cannot clear half-written {}", dir.display()))?;
+    }
+    let command_line: Vec<String> = std::env::args().collect();
+    let options = scan.options_of(p);
+    let name = p.name.as_str();
+    let ran = match scan.engine {
+        Engine::Ode => {
+            let problem = OdeProblem::resolve(&options)?;
+            let mut last = Instant::now();
+            crate::run_ode(&problem, command_line, |t, s| {
+                if last.elapsed().as_millis() > 100 {
+                    (ctl.progress)(name, format!("t = {t:.4}  s = {s:.4e}"));
+                    last = Instant::now();
+                }
+            })
+            .and_then(|d| d.save(Some(&dir), false).map(|_| ()))
+        }
+        Engine::Mc => {
+            let problem = McProblem::resolve(&options)?;
+            let progress = |r: usize, pr: &smolsed_mc::Process| {
+                if started.elapsed().as_secs_f64() > 1.0 {
+                    (ctl.progress)(
+                        name,
+                        format!(
+                            "run {r}: t = {:.4}  s = {:.4e}  clusters = {}",
+                            pr.t(),
+                            pr.s(),
+                            pr.clusters()
+                        ),
+                    );
+                }
+            };
+            crate::run_mc(&problem, command_line, &progress)
+                .and_then(|d| d.save(Some(&dir), false).map(|_| ()))
+        }
+        Engine::Particles => {
+            let start = if resumable {
+                Start::Resume(dir.clone())
+            } else {
+                Start::Fresh {
+                    plan: ParticleProblem::resolve(&options)?,
+                    out: Some(dir.clone()),
+                    force: false,
+                }
+            };
+            let progress = |pr: Progress| {
+                (ctl.progress)(
+                    name,
+                    format!(
+                        "run {}: s = {:.1} of {}  clusters = {}  collisions/s = {:.0}",
+                        pr.run, pr.s, pr.s_end, pr.clusters, pr.collisions_per_second
+                    ),
+                )
+            };
+            particles::particles_into_dir(start, None, None, ctl.stop, &progress, command_line)
+                .map(|_| ())
+        }
+    };
+    if let Err(e) = ran {
+        return match cannot_evolve(&e) {
+            Some(reason) => {
+                let row = Row {
+                    point: p.name.clone(),
+                    alpha: p.alpha,
+                    df: options.df.or_else(|| {
+                        (scan.engine != Engine::Particles)
+                            .then(|| smolsed_kernel::self_consistent_df(p.alpha))
+                    }),
+                    df_err: None,
+                    bins_per_decade: p.bins.or(options.bins_per_decade).or_else(|| {
+                        (scan.engine != Engine::Particles)
+                            .then_some(crate::problem::DEFAULT_BINS_PER_DECADE)
+                    }),
+                    tau: None,
+                    tau_err: None,
+                    small_x_shape: None,
+                    theta: None,
+                    delta: None,
+                    lambda_growth: None,
+                    tau_predicted: None,
+                    collapse_spread: None,
+                    aspect_ratio: None,
+                    aspect_ratio_err: None,
+                    wall_seconds: started.elapsed().as_secs_f64(),
+                    note: format!("cannot evolve: {reason}"),
+                };
+                std::fs::create_dir_all(&dir).io(|| format!("cannot create {}", dir.display()))?;
+                write_json_ordered(&dir, "point.json", &row)?;
+                Ok(row)
+            }
+            None => Err(e),
+        };
+    }
+    let windows = Windows {
+        tau: scan.windows.tau,
+        df: scan.windows.df,
+        ..Default::default()
+    };
+    let a = analyze_dir(&dir, &windows).map_err(|e| e.context("analysis"))?;
+    let e = &a.exponents;
+    let meta: crate::RunMeta = read_json(&dir.join("run.json"))?;
+    let (df, df_err) = match scan.engine {
+        Engine::Particles => (e.df, e.df_err),
+        _ => (meta.kernel_df(), None),
+    };
+    let bins = Some(meta.bins_per_decade());
+    let row = Row {
+        point: p.name.clone(),
+        alpha: p.alpha,
+        df,
+        df_err,
+        bins_per_decade: p.bins.or(bins),
+        tau: Some(e.tau),
+        tau_err: Some(e.tau_err),
+        small_x_shape: Some(e.small_x_shape.clone()),
+        theta: Some(e.theta),
+        delta: Some(e.delta),
+        lambda_growth: Some(e.lambda_growth),
+        tau_predicted: Some(e.tau_predicted),
+        collapse_spread: Some(e.collapse_spread),
+        aspect_ratio: e.aspect_ratio,
+        aspect_ratio_err: e.aspect_ratio_err,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        note: String::new(),
+    };
+    write_json_ordered(&dir, "point.json", &row)?;
+    Ok(row)
+}
+
+/// Writes `summary.csv`: the rows in scan order.
+pub fn write_summary(dir: &Path, order: &[String], rows: &[Row]) -> Result<()> {
+    let mut sorted: Vec<&Row> = rows.iter().collect();
+    sorted.sort_by_key(|r| order.iter().position(|p| *p == r.point));
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
+    write_atomic(dir, "summary.csv", |w| {
+        writeln!(w, "{SUMMARY_HEADER}")?;
+        for r in sorted {
+            let note = if r.note.contains([',', '"']) {
+                format!("\"{}\"", r.note.replace('"', "\"\""))
+            } else {
+                r.note.clone()
+            };
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3},{note}",
+                r.point,
+                r.alpha,
+                opt(r.df),
+                opt(r.df_err),
+                r.bins_per_decade.map_or(String::new(), |b| b.to_string()),
+                opt(r.tau),
+                opt(r.tau_err),
+                r.small_x_shape.as_deref().unwrap_or(""),
+                opt(r.theta),
+                opt(r.delta),
+                opt(r.lambda_growth),
+                opt(r.tau_predicted),
+                opt(r.collapse_spread),
+                opt(r.aspect_ratio),
+                opt(r.aspect_ratio_err),
+                r.wall_seconds
+            )?;
+        }
+        Ok(())
+    })
+}
+
+/// Reads the rows of a scan's complete points, in scan order.
+pub fn rows(dir: &Path) -> Result<Vec<Row>> {
+    let scan = read_scan(dir)?;
+    let mut out = Vec::new();
+    for name in &scan.points {
+        let path = dir.join(name).join("point.json");
+        if path.is_file() {
+            out.push(read_json(&path)?);
+        }
+    }
+    Ok(out)
+}
+
+/// Assembles the shards of one scan into one scan directory `out`; refuses
+/// shards of different scans, a shard given twice, an incomplete set, or
+/// an incomplete point. Returns the number of shards and points.
+pub fn merge(shards: &[PathBuf], out: &Path) -> Result<(usize, usize)> {
+    let scans: Vec<Scan> = shards.iter().map(|d| read_scan(d)).collect::<Result<_>>()?;
+    let first = scans[0].unsharded();
+    let mut seen = Vec::new();
+    for (dir, s) in shards.iter().zip(&scans) {
+        if s.unsharded() != first {
+            return Err(usage(format!(
+                "{} is a shard of a different scan than {} (compare their scan.json)",
+                dir.display(),
+                shards[0].display()
+            )));
+        }
+        let Some(shard) = s.shard else {
+            return Err(usage(format!(
+                "{} is not a shard (no --shard)",
+                dir.display()
+            )));
+        };
+        if seen.contains(&shard) {
+            return Err(usage(format!(
+                "shard {}/{} is given twice",
+                shard.0, shard.1
+            )));
+        }
+        seen.push(shard);
+    }
+    let n = seen[0].1;
+    if seen.iter().any(|s| s.1 != n) || seen.len() != n {
+        return Err(usage(format!(
+            "the scan has {n} shards and {} were given (or they were split differently)",
+            seen.len()
+        )));
+    }
+    // every point must be complete in the shard that owns it
+    let mut rows = Vec::new();
+    let mut sources = Vec::new();
+    for (k, name) in first.points.iter().enumerate() {
+        let s = seen.iter().position(|&(i, _)| i == k % n).unwrap();
+        let dir = shards[s].join(name);
+        let text = std::fs::read_to_string(dir.join("point.json")).map_err(|_| {
+            usage(format!(
+                "point {name} of shard {} is not complete (run that shard again)",
+                k % n
+            ))
+        })?;
+        let row: Row = serde_json::from_str(&text)
+            .map_err(|e| usage(format!("{}/point.json is damaged: {e}", dir.display())))?;
+        rows.push(row);
+        sources.push(dir);
+    }
+    refuse_taken(out, "would be mixed with the merged scan")?;
+    std::fs::create_dir_all(out).io(|| format!("cannot create {}", out.display()))?;
+    for (name, src) in first.points.iter().zip(&sources) {
+        copy_dir(src, &out.join(name))?;
+    }
+    write_json_ordered(out, "scan.json", &first)?;
+    write_summary(out, &first.points, &rows)?;
+    Ok((n, rows.len()))
+}

@@ -1,0 +1,75 @@
+//! The exponents of the mean-field theory for the diffsed kernel (paper
+//! eqs. 8–11), one row per (α, d_f).
+
+use crate::error::Result;
+use serde::{Deserialize, Serialize};
+use smolsed_analysis::theory::{
+    Regime, diffsed_exponents, expected_shape, numerical_exponents, self_consistent_df,
+};
+use smolsed_kernel::{BuiltinKernel, Kernel};
+
+/// μ, ν, λ measured numerically from the kernel (a cross-check of the
+/// closed forms).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Numerical {
+    /// μ.
+    pub mu: f64,
+    /// ν.
+    pub nu: f64,
+    /// λ.
+    pub lambda: f64,
+}
+
+/// One row of `smolsed theory`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TheoryRow {
+    /// α.
+    pub alpha: f64,
+    /// d_f used (given, or the self-consistent one).
+    pub df: f64,
+    /// μ = min(0, α − 1/d_f) (eq. 9).
+    pub mu: f64,
+    /// ν = max(α + 1/d_f, 2/d_f) (eq. 10).
+    pub nu: f64,
+    /// λ = α + 1/d_f.
+    pub lambda: f64,
+    /// The d_f that solves ν(α, d_f) = 1 (eq. 11), found numerically.
+    pub df_self_consistent: f64,
+    /// `nu<1`, `nu=1` or `nu>1`.
+    pub regime: String,
+    /// The small-x shape the theory expects: `bell`, `power-law` or
+    /// `instant-gelation`.
+    pub small_x_shape: String,
+    /// The exponents measured from the kernel itself.
+    pub numerical: Numerical,
+}
+
+/// The theory for α and d_f (default: the self-consistent d_f of eq. 11).
+pub fn theory_row(alpha: f64, df: Option<f64>) -> Result<TheoryRow> {
+    let kernel = BuiltinKernel::diffsed(alpha, df)?;
+    let BuiltinKernel::Diffsed { df, .. } = kernel else {
+        unreachable!("diffsed() builds the diffsed kernel")
+    };
+    let e = diffsed_exponents(alpha, df);
+    let n = numerical_exponents(|x, y| kernel.rate(x, y));
+    let regime = match Regime::of(e.nu) {
+        Regime::NuBelowOne => "nu<1",
+        Regime::NuEqualsOne => "nu=1",
+        Regime::NuAboveOne => "nu>1",
+    };
+    Ok(TheoryRow {
+        alpha,
+        df,
+        mu: e.mu,
+        nu: e.nu,
+        lambda: e.lambda,
+        df_self_consistent: self_consistent_df(alpha),
+        regime: regime.into(),
+        small_x_shape: expected_shape(&e).into(),
+        numerical: Numerical {
+            mu: n.mu,
+            nu: n.nu,
+            lambda: n.lambda,
+        },
+    })
+}

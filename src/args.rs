@@ -1,0 +1,278 @@
+//! The flags of the engine commands, in groups that each command flattens
+//! (so every command's help lists exactly its own flags), and their
+//! translation into the library's [`RunOptions`].
+
+use clap::Args;
+use smolsed_study::{RunOptions, StudyError, usage};
+use std::path::PathBuf;
+
+/// Flags every engine command takes.
+#[derive(Debug, Clone, Default, Args)]
+pub struct CommonArgs {
+    /// Fall-speed exponent α of paper eq. 4, in (0, 1] [default: 0.55].
+    #[arg(long, allow_negative_numbers = true)]
+    pub alpha: Option<f64>,
+    /// Output when s = M2/M1 reaches s1,s2,...; the run ends at the last [default: 20,50,150,400,1000; particles 20,50,150,400].
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub s_values: Option<Vec<f64>>,
+    /// Output directory [default: a new runs/run-NNNN].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write into a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// TOML file with any of these flags as keys (kebab-case); a flag beats the file.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+}
+
+/// Flags of the kernel engines (run, mc).
+#[derive(Debug, Clone, Default, Args)]
+pub struct KernelArgs {
+    /// Kernel: diffsed, constant, sum or product [default: diffsed].
+    #[arg(long)]
+    pub kernel: Option<String>,
+    /// Fractal dimension d_f in (1, 3] [default: max(2, 1/(1-α)) for α ≤ 2/3, 3 above].
+    #[arg(long, allow_negative_numbers = true)]
+    pub df: Option<f64>,
+    /// Initial condition: rods (equal numbers of masses 1 and 2) or monodisperse [default: rods].
+    #[arg(long)]
+    pub init: Option<String>,
+    /// Total initial number per unit volume [default: 1].
+    #[arg(long, allow_negative_numbers = true)]
+    pub n0: Option<f64>,
+    /// K: integer masses 1..K get a bin each [default: 16, more above 40 bins per decade so that no cell is narrower than 1].
+    #[arg(long)]
+    pub exact_below: Option<u64>,
+    /// Geometric bins per decade above K [default: 20].
+    #[arg(long)]
+    pub bins_per_decade: Option<u64>,
+    /// Output times t1,t2,...; the run ends at the last.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub times: Option<Vec<f64>>,
+}
+
+/// Flags of the rate equations only.
+#[derive(Debug, Clone, Default, Args)]
+pub struct SolverArgs {
+    /// Cap the grid at this mass; mass formed above it is counted in run.json [default: the grid grows].
+    #[arg(long, allow_negative_numbers = true)]
+    pub max_mass: Option<f64>,
+    /// Time integrator: dopri54 (explicit) or rodas4 (implicit) [default: the faster one measured: dopri54, rodas4 with --scheme fixed-pivot].
+    #[arg(long)]
+    pub method: Option<String>,
+    /// Birth-term scheme: galerkin or fixed-pivot [default: galerkin].
+    #[arg(long)]
+    pub scheme: Option<String>,
+    /// Relative tolerance [default: 1e-6].
+    #[arg(long, allow_negative_numbers = true)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance [default: 1e-12 × n0].
+    #[arg(long, allow_negative_numbers = true)]
+    pub atol: Option<f64>,
+}
+
+/// Flags of the stochastic ensembles (mc, particles).
+#[derive(Debug, Clone, Default, Args)]
+pub struct EnsembleArgs {
+    /// Independent runs, in parallel [default: 8 for mc, 1 for particles].
+    #[arg(long, allow_negative_numbers = true)]
+    pub runs: Option<i64>,
+    /// Random seed; run r uses the seed's xoshiro stream advanced by r jumps [default: 20040821].
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// `smolsed run`.
+#[derive(Debug, Clone, Default, Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    #[command(flatten)]
+    pub kernel: KernelArgs,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+}
+
+/// `smolsed mc`.
+#[derive(Debug, Clone, Default, Args)]
+pub struct McArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    #[command(flatten)]
+    pub kernel: KernelArgs,
+    #[command(flatten)]
+    pub ensemble: EnsembleArgs,
+    /// Initial clusters per run [default: 100000].
+    #[arg(long, allow_negative_numbers = true)]
+    pub particles: Option<i64>,
+}
+
+/// `smolsed particles`.
+#[derive(Debug, Clone, Default, Args)]
+pub struct ParticlesArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    #[command(flatten)]
+    pub ensemble: EnsembleArgs,
+    /// Primary particles per run [default: 250000].
+    #[arg(long, allow_negative_numbers = true)]
+    pub monomers: Option<i64>,
+    /// rods or rosettes [default: rods].
+    #[arg(long)]
+    pub monomer: Option<String>,
+    /// Write a checkpoint into DIR/checkpoint every this many seconds.
+    #[arg(long, allow_negative_numbers = true)]
+    pub checkpoint_every: Option<f64>,
+    /// Checkpoint and stop after this many seconds (for batch-queue limits); resume later.
+    #[arg(long, allow_negative_numbers = true)]
+    pub time_limit: Option<f64>,
+    /// Continue the interrupted run in DIR from its checkpoint.
+    #[arg(long)]
+    pub resume: Option<PathBuf>,
+}
+
+/// The keys of a config file that are not run options.
+#[derive(Debug, Clone, Default)]
+pub struct FileExtras {
+    pub out: Option<PathBuf>,
+    pub force: bool,
+    pub checkpoint_every: Option<f64>,
+    pub time_limit: Option<f64>,
+}
+
+/// Reads a config file: the run options, and `out`, `force`,
+/// `checkpoint-every`, `time-limit` beside them.
+pub fn read_config_file(path: &std::path::Path) -> Result<(RunOptions, FileExtras), StudyError> {
+    let mut table: toml::Table = smolsed_study::run_dir::read_config(path)?;
+    let bad = |key: &str, e: String| {
+        usage(format!(
+            "malformed config file {}: {key}: {e}",
+            path.display()
+        ))
+    };
+    let mut extras = FileExtras::default();
+    if let Some(v) = table.remove("out") {
+        extras.out = Some(PathBuf::from(
+            v.as_str()
+                .ok_or_else(|| bad("out", "expected a string".into()))?,
+        ));
+    }
+    if let Some(v) = table.remove("force") {
+        extras.force = v
+            .as_bool()
+            .ok_or_else(|| bad("force", "expected true or false".into()))?;
+    }
+    for (key, slot) in [
+        ("checkpoint-every", &mut extras.checkpoint_every),
+        ("time-limit", &mut extras.time_limit),
+    ] {
+        if let Some(v) = table.remove(key) {
+            *slot = Some(
+                v.as_float()
+                    .or_else(|| v.as_integer().map(|i| i as f64))
+                    .ok_or_else(|| bad(key, "expected a number".into()))?,
+            );
+        }
+    }
+    let options: RunOptions =
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                usage(format!(
+                    "malformed config file {}: {}",
+                    path.display(),
+                    e.message()
+                ))
+            })?;
+    Ok((options, extras))
+}
+
+impl CommonArgs {
+    /// The options of this group.
+    fn options(&self) -> RunOptions {
+        RunOptions {
+            alpha: self.alpha,
+            s_values: self.s_values.clone(),
+            ..Default::default()
+        }
+    }
+
+    /// Merges the config file, if any, under `flags` (a flag beats the file).
+    pub fn with_config(&self, flags: RunOptions) -> Result<(RunOptions, FileExtras), StudyError> {
+        match &self.config {
+            Some(path) => {
+                let (file, extras) = read_config_file(path)?;
+                Ok((flags.or(file), extras))
+            }
+            None => Ok((flags, FileExtras::default())),
+        }
+    }
+
+    /// The output directory and `force`, the flags beating the file.
+    pub fn out(&self, extras: &FileExtras) -> (Option<PathBuf>, bool) {
+        (
+            self.out.clone().or_else(|| extras.out.clone()),
+            self.force || extras.force,
+        )
+    }
+}
+
+impl KernelArgs {
+    fn options(&self) -> RunOptions {
+        RunOptions {
+            kernel: self.kernel.clone(),
+            df: self.df,
+            init: self.init.clone(),
+            n0: self.n0,
+            exact_below: self.exact_below,
+            bins_per_decade: self.bins_per_decade,
+            times: self.times.clone(),
+            ..Default::default()
+        }
+    }
+}
+
+impl RunArgs {
+    /// The run options the flags give.
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            max_mass: self.solver.max_mass,
+            method: self.solver.method.clone(),
+            scheme: self.solver.scheme.clone(),
+            rtol: self.solver.rtol,
+            atol: self.solver.atol,
+            ..Default::default()
+        }
+        .or(self.common.options())
+        .or(self.kernel.options())
+    }
+}
+
+impl McArgs {
+    /// The run options the flags give.
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            particles: self.particles,
+            runs: self.ensemble.runs,
+            seed: self.ensemble.seed,
+            ..Default::default()
+        }
+        .or(self.common.options())
+        .or(self.kernel.options())
+    }
+}
+
+impl ParticlesArgs {
+    /// The run options the flags give.
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            monomers: self.monomers,
+            monomer: self.monomer.clone(),
+            runs: self.ensemble.runs,
+            seed: self.ensemble.seed,
+            ..Default::default()
+        }
+        .or(self.common.options())
+    }
+}

@@ -1,0 +1,128 @@
+//! `smolsed analyze DIR`: the library's analysis of a run directory,
+//! written into it and summarised on stdout.
+
+use clap::Args;
+use smolsed_study::{Analysis, StudyError, Window, Windows, invalid};
+use std::path::PathBuf;
+
+/// Flags of `smolsed analyze`.
+#[derive(Debug, Clone, Args)]
+pub struct AnalyzeArgs {
+    /// A run directory (with run.json, moments.csv, distribution.csv).
+    pub dir: PathBuf,
+    #[command(flatten)]
+    pub windows: WindowArgs,
+}
+
+/// The fit windows, `lo:hi` each.
+#[derive(Debug, Clone, Default, Args)]
+pub struct WindowArgs {
+    /// Window of x = m/s for τ, `lo:hi` [default: 3/s:0.01, the paper's x ≤ 10⁻² without the initial masses 1 and 2; 3/s:30/s when s < 3000 leaves less than a decade].
+    #[arg(long)]
+    pub tau_window: Option<String>,
+    /// Window of x for the tail fit φ ~ x^-θ e^-δx [default: 1:5].
+    #[arg(long)]
+    pub tail_window: Option<String>,
+    /// Window of x where the collapse of the output times is measured [default: 0.1:3].
+    #[arg(long)]
+    pub collapse_window: Option<String>,
+    /// Mass window for the fractal dimension from clusters.csv, `lo:hi` [default: 10 to a tenth of the largest mass].
+    #[arg(long)]
+    pub df_window: Option<String>,
+}
+
+/// Parses `lo:hi` (0 < lo < hi); `param` names the window in the error.
+pub fn parse_window(text: &str, param: &'static str) -> Result<Window, StudyError> {
+    let bad = || {
+        invalid(
+            param,
+            format!("must be lo:hi with 0 < lo < hi, got '{text}'"),
+        )
+    };
+    let (a, b) = text.split_once(':').ok_or_else(bad)?;
+    let (lo, hi): (f64, f64) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
+    smolsed_study::pipeline::check_window(param, Window { lo, hi }).map_err(|_| bad())
+}
+
+impl WindowArgs {
+    /// The library's windows.
+    pub fn windows(&self) -> Result<Windows, StudyError> {
+        let p = |t: &Option<String>, name| t.as_deref().map(|t| parse_window(t, name)).transpose();
+        Ok(Windows {
+            tau: p(&self.tau_window, "tau_window")?,
+            tail: p(&self.tail_window, "tail_window")?,
+            collapse: p(&self.collapse_window, "collapse_window")?,
+            df: p(&self.df_window, "df_window")?,
+        })
+    }
+}
+
+/// Analyses `args.dir` and writes the analysis into it.
+pub fn analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
+    let windows = args.windows.windows()?;
+    let a = smolsed_study::analyze_dir(&args.dir, &windows)?;
+    print(&args.dir, &a);
+    Ok(())
+}
+
+fn print(dir: &std::path::Path, a: &Analysis) {
+    let e = &a.exponents;
+    println!(
+        "smolsed analyze {} (t = {:.6}, s = {:.4e})",
+        dir.display(),
+        e.t,
+        e.s
+    );
+    println!(
+        "  tau           {:.4} ± {:.4}   (x in [{:.2e}, {:.2e}], {} bins)",
+        e.tau, e.tau_err, e.tau_window[0], e.tau_window[1], e.tau_bins
+    );
+    match e.x_max {
+        Some(x) => println!("  small x       bell-shaped, maximum at x = {x:.3e}"),
+        None => println!("  small x       divergent power law"),
+    }
+    println!(
+        "  tail          theta = {:.4} ± {:.4}, delta = {:.4} ± {:.4}   (x in [{}, {}])",
+        e.theta, e.theta_err, e.delta, e.delta_err, e.tail_window[0], e.tail_window[1]
+    );
+    println!(
+        "  growth        ds/dt = w s^lambda: lambda = {:.4} ± {:.4}, w = {:.4}",
+        e.lambda_growth, e.lambda_growth_err, e.w
+    );
+    println!(
+        "  theory        p_lambda = {:.4}, mu = {:.4}: tau_predicted = {:.4}",
+        e.p_lambda, e.mu, e.tau_predicted
+    );
+    println!(
+        "  collapse      rms spread of ln phi = {:.4} over x in [{}, {}] ({} times)",
+        e.collapse_spread, e.collapse_window[0], e.collapse_window[1], e.output_times
+    );
+    if let (Some(a), Some(se), Some(n), Some(d)) = (
+        e.aspect_ratio,
+        e.aspect_ratio_err,
+        e.aspect_ratio_clusters,
+        e.aspect_ratio_d_min,
+    ) {
+        println!("  aspect ratio  D_w/D = {a:.4} ± {se:.4} over {n} projections with D ≥ {d}");
+    }
+    if let (Some(df), Some(err), Some(w), Some(bins), Some(runs), Some(boot)) = (
+        e.df,
+        e.df_err,
+        e.df_window,
+        e.df_bins,
+        e.df_runs,
+        e.df_error_is_bootstrap,
+    ) {
+        println!(
+            "  fractal dim.  d_f = {df:.4} ± {err:.4}   (m in [{}, {}], {bins} bins, {runs} runs{})",
+            w[0],
+            w[1],
+            if boot { ", bootstrap" } else { "" }
+        );
+    }
+    let written = a.files();
+    println!("wrote {} in {}", written.join(", "), dir.display());
+}

@@ -1,0 +1,262 @@
+//! `smolsed run`, `smolsed mc` and `smolsed particles`: options to a
+//! problem, the engine, the run directory, a summary on stdout.
+
+use crate::args::{McArgs, ParticlesArgs, RunArgs};
+use crate::progress::spinner;
+use smolsed_study::engines::particles::{Progress, Start, particles_into_dir};
+use smolsed_study::run_dir::{EngineMeta, check_out_dir};
+use smolsed_study::{McProblem, OdeProblem, ParticleProblem, RunData, StudyError, usage};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+fn command_line() -> Vec<String> {
+    std::env::args().collect()
+}
+
+/// Runs the rate equations and writes the run directory.
+pub fn run(args: RunArgs) -> Result<(), StudyError> {
+    let (options, extras) = args.common.with_config(args.options())?;
+    let problem = OdeProblem::resolve(&options)?;
+    let (out, force) = args.common.out(&extras);
+    for w in problem.setup().warnings() {
+        eprintln!("warning: {w}");
+    }
+    check_out_dir(out.as_deref(), force)?;
+    let bar = spinner();
+    let mut last_tick = Instant::now();
+    let data = smolsed_study::run_ode(&problem, command_line(), |t, s| {
+        if last_tick.elapsed().as_millis() > 100 {
+            bar.set_message(format!("t = {t:.4}  s = {s:.4e}"));
+            bar.tick();
+            last_tick = Instant::now();
+        }
+    });
+    bar.finish_and_clear();
+    // the directory is made only now, so a failed run leaves nothing behind
+    let data = data?;
+    let dir = data.save(out.as_deref(), force)?;
+    print_ode(&dir, &problem, &data);
+    Ok(())
+}
+
+fn print_ode(dir: &Path, p: &OdeProblem, data: &RunData) {
+    let EngineMeta::Ode(meta) = &data.meta.engine else {
+        return;
+    };
+    let kernel = match p.kernel {
+        smolsed_kernel::BuiltinKernel::Diffsed { alpha, df } => {
+            format!("diffsed (alpha = {alpha}, d_f = {df:.4})")
+        }
+        k => smolsed_kernel::Kernel::name(&k).to_string(),
+    };
+    println!("smolsed run: {kernel}, {:?} start, n0 = {}", p.init, p.n0);
+    println!(
+        "grid: {} exact bins + {} per decade, {} bins at the end (top {:.3e})",
+        p.grid.exact_below, p.grid.bins_per_decade, meta.grid.final_bins, meta.grid.top
+    );
+    println!("{:>14} {:>14} {:>14} {:>14}", "t", "s", "M0", "M2");
+    let m = &data.moments;
+    for k in 0..m.len() {
+        println!(
+            "{:>14.6} {:>14.6} {:>14.6e} {:>14.6e}",
+            m.t[k],
+            m.m2[k] / m.m1[k],
+            m.m0[k],
+            m.m2[k]
+        );
+    }
+    let st = &meta.solver.stats;
+    println!(
+        "{}: {} steps ({} rejected), {} RHS, {} Jacobians, {} LU; {:.3} s ({:.3} s tables); mass drift {:.1e}",
+        meta.solver.method,
+        st.steps,
+        st.rejected_steps,
+        st.rhs_evals,
+        st.jacobian_evals,
+        st.lu_factorisations,
+        st.wall_seconds,
+        st.table_seconds,
+        meta.conservation.max_relative_mass_drift
+    );
+    println!("files written to {}", dir.display());
+}
+
+/// Runs the Monte Carlo and writes the run directory.
+pub fn mc(args: McArgs) -> Result<(), StudyError> {
+    let (options, extras) = args.common.with_config(args.options())?;
+    let problem = McProblem::resolve(&options)?;
+    let (out, force) = args.common.out(&extras);
+    check_out_dir(out.as_deref(), force)?;
+    let bar = spinner();
+    let started = Instant::now();
+    let progress = |r: usize, p: &smolsed_mc::Process| {
+        if started.elapsed().as_secs_f64() > 1.0 {
+            bar.set_message(format!(
+                "run {r}: t = {:.4}  s = {:.4e}  clusters = {}",
+                p.t(),
+                p.s(),
+                p.clusters()
+            ));
+            bar.tick();
+        }
+    };
+    let data = smolsed_study::run_mc(&problem, command_line(), &progress);
+    bar.finish_and_clear();
+    let data = data?;
+    let EngineMeta::Mc(meta) = &data.meta.engine else {
+        unreachable!("the Monte Carlo writes an MC run.json")
+    };
+    if let Some(m) = &meta.message {
+        eprintln!("warning: {m}");
+    }
+    let dir = data.save(out.as_deref(), force)?;
+    println!(
+        "smolsed mc: {}, {:?} start, {} particles × {} runs, seed {}",
+        meta.kernel.name, problem.setup.init, problem.particles, problem.runs, problem.seed
+    );
+    println!("{:>14} {:>22} {:>22}", "t", "s", "M0");
+    let m = &data.moments;
+    let se = m.se.as_ref().expect("an ensemble has standard errors");
+    for k in 0..m.len() {
+        println!(
+            "{:>14.6} {:>14.6} ± {:<7.1e} {:>12.6e} ± {:<7.1e}",
+            m.t[k], m.s[k], se.s[k], m.m0[k], se.m0[k]
+        );
+    }
+    let c = &meta.counters;
+    println!(
+        "{} events, {} proposals ({:.1}% accepted), {:.2} s, {:.3e} events/s",
+        c.events,
+        c.proposals,
+        100.0 * c.acceptance_ratio,
+        c.wall_seconds,
+        c.events_per_second
+    );
+    println!("files written to {}", dir.display());
+    Ok(())
+}
+
+fn seconds(value: Option<f64>, param: &'static str) -> Result<Option<Duration>, StudyError> {
+    match value {
+        None => Ok(None),
+        Some(v) if v.is_finite() && v > 0.0 && v < 1e9 => Ok(Some(Duration::from_secs_f64(v))),
+        Some(v) => Err(smolsed_study::invalid(
+            param,
+            format!("must be a positive number of seconds, got {v}"),
+        )),
+    }
+}
+
+/// Set by SIGINT or SIGTERM: every run checkpoints at its next look.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Installs the SIGINT/SIGTERM handler that asks running particle
+/// ensembles to checkpoint and stop (once per process; a failure to install
+/// it, in tests, is not fatal).
+pub fn install_stop_handler() -> &'static AtomicBool {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed));
+    });
+    &STOP
+}
+
+/// Runs the particle simulation (or resumes it) and writes the run directory.
+pub fn particles(args: ParticlesArgs) -> Result<(), StudyError> {
+    let (options, extras) = args.common.with_config(args.options())?;
+    let every = seconds(
+        args.checkpoint_every.or(extras.checkpoint_every),
+        "checkpoint_every",
+    )?;
+    let time_limit = seconds(args.time_limit.or(extras.time_limit), "time_limit")?;
+    let (out, force) = args.common.out(&extras);
+    let start = match &args.resume {
+        Some(dir) => {
+            let fixed = [
+                ("--alpha", options.alpha.is_some()),
+                ("--monomers", options.monomers.is_some()),
+                ("--monomer", options.monomer.is_some()),
+                ("--s-values", options.s_values.is_some()),
+                ("--runs", options.runs.is_some()),
+                ("--seed", options.seed.is_some()),
+                ("--out", out.is_some()),
+                ("--force", force),
+            ];
+            if let Some((flag, _)) = fixed.iter().find(|f| f.1) {
+                return Err(usage(format!(
+                    "--resume continues the run as it was started: {flag} cannot be given with it"
+                )));
+            }
+            Start::Resume(dir.clone())
+        }
+        None => Start::Fresh {
+            plan: ParticleProblem::resolve(&options)?,
+            out,
+            force,
+        },
+    };
+    let stop = install_stop_handler();
+    let bar = spinner();
+    let started = Instant::now();
+    let progress = |p: Progress| {
+        bar.set_message(format!(
+            "run {}: s = {:.1} of {}  clusters = {}  collisions/s = {:.0}",
+            p.run, p.s, p.s_end, p.clusters, p.collisions_per_second
+        ));
+        bar.tick();
+    };
+    let result = particles_into_dir(
+        start,
+        every,
+        time_limit.map(|d| started + d),
+        stop,
+        &progress,
+        command_line(),
+    );
+    bar.finish_and_clear();
+    let (dir, data) = match result {
+        Ok(r) => r,
+        Err(StudyError::Interrupted(m)) => {
+            let dir = args.resume.clone().or_else(|| {
+                m.rsplit_once(" with a checkpoint in ")
+                    .and_then(|(_, d)| Path::new(d).parent().map(Path::to_path_buf))
+            });
+            return Err(StudyError::Interrupted(match dir {
+                Some(d) => format!(
+                    "{m}; continue with: smolsed particles --resume {}",
+                    d.display()
+                ),
+                None => m,
+            }));
+        }
+        Err(e) => return Err(e),
+    };
+    print_particles(&dir, &data);
+    Ok(())
+}
+
+fn print_particles(dir: &Path, data: &RunData) {
+    let EngineMeta::Particles(meta) = &data.meta.engine else {
+        return;
+    };
+    let p = &meta.parameters;
+    println!(
+        "smolsed particles: alpha = {}, {} {:?} × {} runs, seed {}",
+        p.alpha, p.monomers, p.monomer, p.runs, p.seed
+    );
+    println!("{:>12} {:>12} {:>14}", "t", "s", "clusters/V");
+    let m = &data.moments;
+    for k in 0..m.len() {
+        println!("{:>12.5} {:>12.3} {:>14.6e}", m.t[k], m.s[k], m.m0[k]);
+    }
+    let c = &meta.counters;
+    println!(
+        "{} collisions from {} close approaches ({:.1}% hits), {:.1} s",
+        c.collisions,
+        c.close_approaches,
+        100.0 * c.hit_fraction,
+        c.wall_seconds_this_session,
+    );
+    println!("files written to {}", dir.display());
+}
