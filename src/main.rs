@@ -55,6 +55,20 @@ pub fn message(e: &StudyError) -> String {
             Some(rest) => format!("{}{rest}", flag(param)),
             None => message.clone(),
         },
+        StudyError::OutputExists { dir, checkpoint } => {
+            if *checkpoint {
+                format!(
+                    "output directory {} holds a checkpoint: continue it with --resume {}, or --force discards it",
+                    dir.display(),
+                    dir.display()
+                )
+            } else {
+                format!(
+                    "output directory {} is not empty (use --force to overwrite)",
+                    dir.display()
+                )
+            }
+        }
         other => other.to_string(),
     }
 }
@@ -188,7 +202,9 @@ fn main() -> ExitCode {
                     eprintln!("interrupted: {msg}");
                     ExitCode::from(130)
                 }
-                StudyError::Usage(_) | StudyError::InvalidParameter { .. } => {
+                StudyError::Usage(_)
+                | StudyError::InvalidParameter { .. }
+                | StudyError::OutputExists { .. } => {
                     eprintln!("error: {msg}");
                     ExitCode::from(2)
                 }

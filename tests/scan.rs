@@ -158,7 +158,10 @@ fn scan_and_merge_leave_a_taken_directory_alone() {
         let o = smolsed(tmp.path(), &args);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains("choose another --out"), "{args:?}: {err}");
+        assert!(
+            err.contains("choose another output directory"),
+            "{args:?}: {err}"
+        );
     }
     let kept: Vec<_> = std::fs::read_dir(tmp.path().join("taken"))
         .unwrap()

@@ -56,7 +56,7 @@ impl Distribution {
     }
 
     /// The scaling function `φ(x) = s² n_m / M1` at `x = m/s` for every bin
-    /// with a positive count (DESIGN.md conventions; `∫ x φ dx = 1` when `m`
+    /// with a positive count (ARCHITECTURE.md, "Units and conventions"; `∫ x φ dx = 1` when `m`
     /// is the bins' mean mass and `m1 = Σ m N`). `s` and `m1` are passed in
     /// so that an engine's exact moments can be used.
     pub fn scaling(&self, s: f64, m1: f64) -> Vec<ScalingPoint> {

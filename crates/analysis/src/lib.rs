@@ -1,7 +1,7 @@
 //! Analysis of cluster-mass distributions from any smolsed engine.
 //!
 //! The crate reads plain data — output times, bin edges and counts per unit
-//! volume — and never depends on an engine (DESIGN.md). It computes
+//! volume — and never depends on an engine (ARCHITECTURE.md). It computes
 //!
 //! * moments `M_p = Σ_b m_b^p N_b` and `s = M2/M1` ([`Distribution`]);
 //! * the scaling function of paper eq. 5, `φ(x) = s² n_m / M1` at `x = m/s`

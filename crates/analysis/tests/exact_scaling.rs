@@ -1,4 +1,4 @@
-//! The fits against the exact scaling functions (DESIGN.md): constant
+//! The fits against the exact scaling functions (ARCHITECTURE.md): constant
 //! kernel φ → 4 e^{−2x} (τ = 0, θ = 0, δ = 2); sum kernel
 //! φ → x^{−3/2} e^{−x/2}/√(2π) (τ = θ = 3/2, δ = ½), from the exact
 //! distributions at s = 10⁴ binned on a hybrid grid.

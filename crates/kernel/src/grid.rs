@@ -1,4 +1,4 @@
-//! The hybrid integer/geometric mass grid (DESIGN.md, "The mass grid").
+//! The hybrid integer/geometric mass grid (ARCHITECTURE.md, "The mass grid").
 
 use crate::KernelError;
 use serde::{Deserialize, Serialize};
@@ -190,7 +190,7 @@ impl MassGrid {
     }
 
     /// Adds `weight` clusters of mass `m` to per-bin `counts`, the cluster
-    /// occupying `[m − ½, m + ½]` as integer bins do (DESIGN.md): a mass whose
+    /// occupying `[m − ½, m + ½]` as integer bins do (ARCHITECTURE.md): a mass whose
     /// unit interval straddles a geometric edge is shared in proportion. This
     /// is how every engine bins integer masses, so binned counts compare
     /// between engines without the comb of one to three masses per narrow

@@ -33,7 +33,7 @@ pub trait Kernel: Debug + Send + Sync {
     }
 }
 
-/// The built-in kernels of DESIGN.md.
+/// The built-in kernels of ARCHITECTURE.md.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "name", rename_all = "lowercase")]
 pub enum BuiltinKernel {

@@ -2,14 +2,14 @@
 //!
 //! Two concepts live here, both shared by every engine:
 //!
-//! * [`MassGrid`] — the hybrid mass grid of DESIGN.md: every integer mass
+//! * [`MassGrid`] — the hybrid mass grid of ARCHITECTURE.md: every integer mass
 //!   `1..=K` has its own bin (integer bin `k` spans `k − ½ .. k + ½`), and
 //!   above `K + ½` the bins are geometric with `B` bins per decade, edges
 //!   `e_i = (K + ½)·10^{i/B}`. A fully discrete grid is the same type with
 //!   only integer bins. The grid can grow at its top while a run is in
 //!   progress, or be capped by a largest mass.
 //! * [`Kernel`] — a symmetric collision kernel `K(x, y)` in units of its
-//!   prefactor, with the built-in kernels of DESIGN.md in [`BuiltinKernel`]:
+//!   prefactor, with the built-in kernels of ARCHITECTURE.md in [`BuiltinKernel`]:
 //!   `constant` (K = 1), `sum` (K = x + y), `product` (K = x y) and
 //!   `diffsed`, the differential-sedimentation kernel of Westbrook et al.
 //!   (Phys. Rev. E 70, 021403, 2004, eq. 7):

@@ -239,7 +239,7 @@ pub fn solve_from_init(
     let grid = MassGrid::new(spec, top).map_err(|e| OdeError::InvalidOption(e.to_string()))?;
     if grid.len() > smolsed_kernel::MAX_BINS {
         return Err(OdeError::InvalidOption(format!(
-            "the grid would start with {} bins, more than the limit of {} (lower --max-mass, --exact-below or --bins-per-decade)",
+            "the grid would start with {} bins, more than the limit of {} (lower the largest mass, the integer masses K or the bins per decade)",
             grid.len(),
             smolsed_kernel::MAX_BINS
         )));

@@ -31,7 +31,7 @@ pub enum OdeError {
     /// The grid kept growing without the run reaching its stop condition
     /// (a numerically diffusive tail, or an instantly gelling kernel).
     #[error(
-        "grid reached {bins} bins (top {top:.3e}) at t = {t:.6e} (s = {s:.4e}) without reaching the stop condition; cap it with --max-mass or use fewer bins per decade"
+        "grid reached {bins} bins (top {top:.3e}) at t = {t:.6e} (s = {s:.4e}) without reaching the stop condition; cap the grid at a largest mass or use fewer bins per decade"
     )]
     GridTooLarge {
         bins: usize,

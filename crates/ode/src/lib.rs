@@ -10,7 +10,7 @@
 //! integrated in time by an implicit Rosenbrock method with the analytic
 //! Jacobian (RODAS4, default) or an explicit Dormand–Prince 5(4) pair.
 //!
-//! The layers are separate (STYLE.md §2): [`Sectional`] exposes `rhs` and
+//! The layers are separate (ARCHITECTURE.md, "Conventions"): [`Sectional`] exposes `rhs` and
 //! `jacobian`; a method ([`Rosenbrock`], [`ExplicitRk`]) does one step from
 //! coefficients held as data in [`tableau`]; [`PiController`] holds the
 //! step-size memory; [`solve`] owns tolerances, outputs, stop conditions,

@@ -36,7 +36,7 @@
 //!
 //! With a number-only fixed-pivot state, exact mass conservation forces the
 //! flux of clusters that grow by accreting small ones to be first-order
-//! upwind, which spreads the distribution (DESIGN.md: the cell average
+//! upwind, which spreads the distribution (ARCHITECTURE.md, "Why the Galerkin scheme": the cell average
 //! technique of Kumar et al. 2006 needs 80 bins per decade for 1% on the
 //! differential-sedimentation kernel at large s). Carrying the first
 //! moment lets the mass of a cell move inside it without diffusion and

@@ -1,4 +1,4 @@
-//! Method coefficients as data (STYLE.md §3): one table per method, one
+//! Method coefficients as data (ARCHITECTURE.md, "Conventions"): one table per method, one
 //! engine per family.
 
 /// An explicit embedded Runge–Kutta pair: `a` (strictly lower triangular,

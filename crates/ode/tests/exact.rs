@@ -1,5 +1,5 @@
 //! The rate equations against the exact solutions of the constant, sum and
-//! product kernels (DESIGN.md), on the fully discrete grid and on hybrid grids.
+//! product kernels (ARCHITECTURE.md), on the fully discrete grid and on hybrid grids.
 
 mod common;
 use common::*;

@@ -184,7 +184,7 @@ fn capped_grid_reports_mass_past_the_top() {
 }
 
 /// The work counters of a fixed case, pinned so that a change in behaviour
-/// shows in review (STYLE.md §8).
+/// shows in review (ARCHITECTURE.md, "Conventions").
 #[test]
 fn work_counters_are_pinned() {
     let sol = run(

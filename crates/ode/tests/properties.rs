@@ -1,4 +1,4 @@
-//! Identities of the discretisation on random inputs (STYLE.md §10): the
+//! Identities of the discretisation on random inputs (ARCHITECTURE.md, "Conventions"): the
 //! analytic Jacobian against finite differences of the right-hand side, and
 //! exact number and mass conservation of the pair tables.
 

@@ -34,6 +34,14 @@ pub enum StudyError {
     /// checkpoint it can resume from.
     #[error("{0}")]
     Interrupted(String),
+    /// The output directory is not empty and overwriting was not asked for.
+    #[error("output directory {} is not empty", dir.display())]
+    OutputExists {
+        /// The directory.
+        dir: std::path::PathBuf,
+        /// Whether it holds a particle checkpoint that could be resumed.
+        checkpoint: bool,
+    },
     /// Reading or writing a file failed.
     #[error("{context}: {source}")]
     Io {
@@ -109,6 +117,7 @@ impl StudyError {
             StudyError::Usage(m) => StudyError::Usage(format!("{what}: {m}")),
             StudyError::Numerical(m) => StudyError::Numerical(format!("{what}: {m}")),
             StudyError::Interrupted(m) => StudyError::Interrupted(format!("{what}: {m}")),
+            e @ StudyError::OutputExists { .. } => e,
             StudyError::Io { context, source } => StudyError::Io {
                 context: format!("{what}: {context}"),
                 source,

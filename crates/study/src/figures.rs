@@ -476,7 +476,7 @@ pub fn plot_dir(dir: &Path, with: &[PathBuf]) -> Result<Vec<String>> {
     for w in with {
         if !w.join("run.json").is_file() {
             return Err(usage(format!(
-                "--with {}: not a run directory",
+                "{} (to draw beside) is not a run directory",
                 w.display()
             )));
         }

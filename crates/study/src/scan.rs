@@ -295,7 +295,7 @@ fn open_scan_dir(dir: &Path, scan: &Scan) -> Result<()> {
         let old = read_scan(dir)?;
         if old != *scan {
             return Err(usage(format!(
-                "{} holds a different scan (compare its scan.json); choose another --out",
+                "{} holds a different scan (compare its scan.json); choose another output directory",
                 dir.display()
             )));
         }
@@ -313,7 +313,7 @@ fn refuse_taken(dir: &Path, why: &str) -> Result<()> {
     }
     crate::run_dir::check_out_dir(Some(dir), false).map_err(|_| {
         usage(format!(
-            "{} is not empty and {why}; choose another --out",
+            "{} is not empty and {why}; choose another output directory",
             dir.display()
         ))
     })
@@ -580,7 +580,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<(usize, usize)> {
         }
         let Some(shard) = s.shard else {
             return Err(usage(format!(
-                "{} is not a shard (no --shard)",
+                "{} is not a shard (the scan was not split)",
                 dir.display()
             )));
         };

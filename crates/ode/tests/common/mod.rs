@@ -1,6 +1,6 @@
 //! Shared test models: analytic problems returning `(problem, exact solution)`
-//! (STYLE.md §9). Exact solutions from monodisperse data of total number n0,
-//! evaluated in log space (DESIGN.md, "Validation that must hold").
+//! (ARCHITECTURE.md, "Conventions"). Exact solutions from monodisperse data of total number n0,
+//! evaluated in log space (ARCHITECTURE.md, "Exact solutions").
 #![allow(dead_code)]
 
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel};

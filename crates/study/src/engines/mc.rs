@@ -49,7 +49,7 @@ pub fn run_mc(
     };
     let message = match ensemble.stop_reason {
         StopReason::TooFewClusters => Some(format!(
-            "stopped after {} of {requested} outputs: a run fell below {MIN_CLUSTERS} clusters (use more --particles)",
+            "stopped after {} of {requested} outputs: a run fell below {MIN_CLUSTERS} clusters (start with more particles)",
             ensemble.outputs.len()
         )),
         StopReason::NoEvolution => Some(format!(

@@ -23,10 +23,10 @@ pub fn check_out_dir(out: Option<&Path>, force: bool) -> Result<()> {
         .next()
         .is_some();
     if non_empty && !force {
-        return Err(usage(format!(
-            "output directory {} is not empty (use --force to overwrite)",
-            dir.display()
-        )));
+        return Err(crate::StudyError::OutputExists {
+            dir: dir.to_path_buf(),
+            checkpoint: dir.join("checkpoint").join("plan.json").is_file(),
+        });
     }
     Ok(())
 }
