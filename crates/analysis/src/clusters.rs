@@ -184,6 +184,25 @@ pub fn fit_df(
             bootstrap: false,
         });
     }
+    let sd = bootstrap_sd(records, &runs, window, resamples);
+    Ok(DfFit {
+        df,
+        df_err: sd,
+        window,
+        bins: n,
+        runs: runs.len(),
+        bootstrap: true,
+    })
+}
+
+/// The standard deviation of d_f over `resamples` bootstrap resamples of
+/// whole runs (seeded, so reproducible).
+fn bootstrap_sd(
+    records: &[ClusterRecord],
+    runs: &[usize],
+    window: (f64, f64),
+    resamples: usize,
+) -> f64 {
     // each run's bin sums once; a resample adds the sums of the runs it
     // draws (binned from the smallest mass of the resample, as bin_by_mass
     // would, which is the smallest overall unless no drawn run holds it)
@@ -235,15 +254,7 @@ pub fn fit_df(
     }
     let k = values.len() as f64;
     let mean = values.iter().sum::<f64>() / k;
-    let sd = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (k - 1.0)).sqrt();
-    Ok(DfFit {
-        df,
-        df_err: sd,
-        window,
-        bins: n,
-        runs: runs.len(),
-        bootstrap: true,
-    })
+    (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (k - 1.0)).sqrt()
 }
 
 /// A small, portable PRNG for the bootstrap (Steele et al. 2014).

@@ -3,6 +3,7 @@
 //! `DIR/figures/`.
 
 use crate::error::{IoContext, Result, usage};
+use crate::pipeline::Exponents;
 use crate::run_dir::{RunMeta, write_atomic};
 use smolsed_plot::{Figure, Mark, Series};
 use std::path::{Path, PathBuf};
@@ -63,14 +64,30 @@ fn analyse_first(dir: &Path) -> Result<()> {
         })
 }
 
+/// The figures of one run directory (analysed first if it has no
+/// analysis): φ collapse and its cumulative tail (fig. 2), R_g against m
+/// and the local d_f (fig. 3, particles), the aspect ratio (fig. 6, with
+/// every `with` run), the linear-size collapse (fig. 7), and with `with`
+/// runs φ and s(t) side by side.
 pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
     if !dir.join("exponents.json").is_file() {
         analyse_first(dir)?;
     }
     let meta: RunMeta = crate::run_dir::read_json(&dir.join("run.json"))?;
-    let e = read_json(&dir.join("exponents.json"))?;
-    let mut figs = Vec::new();
+    let e: Exponents = crate::run_dir::read_json(&dir.join("exponents.json"))?;
+    let mut figs = phi_figures(dir, &meta, &e)?;
+    figs.extend(cluster_figures(dir, &meta, &e)?);
+    figs.extend(aspect_figure(dir, with)?);
+    figs.extend(linear_size_figure(dir)?);
+    if !with.is_empty() {
+        figs.extend(engine_figures(dir, with)?);
+    }
+    Ok(figs)
+}
 
+/// φ(x) of every output with the fitted x^−τ, and ∫ₓ^∞ φ (fig. 2).
+fn phi_figures(dir: &Path, meta: &RunMeta, e: &Exponents) -> Result<Vec<Figure>> {
+    let mut figs = Vec::new();
     // 1. φ(x) collapse with the fitted small-x power law (fig. 2 left)
     let outputs = by_output(read_columns(
         &dir.join("scaling.csv"),
@@ -90,12 +107,9 @@ pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
             )
         })
         .collect();
-    if let (Some(tau), Some(w), Some((_, last))) = (
-        e["tau"].as_f64(),
-        e["tau_window"].as_array(),
-        outputs.last(),
-    ) {
-        let (lo, hi) = (w[0].as_f64().unwrap_or(0.0), w[1].as_f64().unwrap_or(0.0));
+    if let (Some(tau), Some(w), Some((_, last))) = (Some(e.tau), Some(e.tau_window), outputs.last())
+    {
+        let (lo, hi) = (w[0], w[1]);
         let inside: Vec<&Vec<f64>> = last
             .iter()
             .filter(|r| r[1] >= lo && r[1] <= hi && r[2] > 0.0)
@@ -108,10 +122,7 @@ pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
                 / inside.len() as f64;
             let fit = |x: f64| (ln_a - tau * x.ln()).exp();
             series.push(Series::new(
-                format!(
-                    "x^-τ, τ = {tau:.2} ± {:.2}",
-                    e["tau_err"].as_f64().unwrap_or(f64::NAN)
-                ),
+                format!("x^-τ, τ = {tau:.2} ± {:.2}", e.tau_err),
                 Mark::Dashed,
                 vec![[lo, fit(lo), f64::NAN], [hi, fit(hi), f64::NAN]],
             ));
@@ -155,9 +166,19 @@ pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
             .collect(),
     });
 
+    Ok(figs)
+}
+
+/// R_g against m with the theory and fitted slopes, and the local d_f
+/// (fig. 3), for runs with cluster records.
+fn cluster_figures(dir: &Path, meta: &RunMeta, e: &Exponents) -> Result<Vec<Figure>> {
+    let mut figs = Vec::new();
     // 2. R_g against m and the local d_f (fig. 3)
     let clusters = dir.join("clusters.csv");
-    if clusters.is_file() {
+    if !clusters.is_file() {
+        return Ok(figs);
+    }
+    {
         let rows = read_columns(&clusters, &["mass", "rg"], &[])?;
         // at most 20 000 points, every k-th: the cloud, not every cluster
         let stride = rows.len().div_ceil(20_000).max(1);
@@ -197,13 +218,10 @@ pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
                     Mark::Dashed,
                 );
             }
-            if let Some(df) = e["df"].as_f64() {
+            if let Some(df) = e.df {
                 line(
                     df,
-                    format!(
-                        "fit d_f = {df:.3} ± {:.3}",
-                        e["df_err"].as_f64().unwrap_or(f64::NAN)
-                    ),
+                    format!("fit d_f = {df:.3} ± {:.3}", e.df_err.unwrap_or(f64::NAN)),
                     Mark::Line,
                 );
             }
@@ -217,35 +235,47 @@ pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
             log_y: true,
             series,
         });
-        let local = dir.join("fractal.csv");
-        if local.is_file() {
-            let rows = read_columns(&local, &["m", "df", "df_err"], &[])?;
-            let mut series = vec![Series::new(
-                "local d_f = d ln m / d ln R_g",
-                Mark::ErrorBars,
-                rows.iter().map(|r| [r[0], r[1], r[2]]).collect(),
-            )];
-            if let Some(a) = meta.alpha() {
-                let x0 = rows.first().map_or(1.0, |r| r[0]);
-                let x1 = rows.last().map_or(10.0, |r| r[0]);
-                series.push(Series::new(
-                    format!("max[2, 1/(1−α)] = {:.2}", theory_df(a)),
-                    Mark::Dashed,
-                    vec![[x0, theory_df(a), f64::NAN], [x1, theory_df(a), f64::NAN]],
-                ));
-            }
-            figs.push(Figure {
-                name: "local_df".into(),
-                title: "Local fractal dimension against mass".into(),
-                x_label: "m".into(),
-                y_label: "d_f".into(),
-                log_x: true,
-                log_y: false,
-                series,
-            });
-        }
     }
+    figs.extend(local_df_figure(dir, meta)?);
+    Ok(figs)
+}
 
+/// The local d_f against m with error bars and the theory (fig. 3 right).
+fn local_df_figure(dir: &Path, meta: &RunMeta) -> Result<Vec<Figure>> {
+    let mut figs = Vec::new();
+    let local = dir.join("fractal.csv");
+    if local.is_file() {
+        let rows = read_columns(&local, &["m", "df", "df_err"], &[])?;
+        let mut series = vec![Series::new(
+            "local d_f = d ln m / d ln R_g",
+            Mark::ErrorBars,
+            rows.iter().map(|r| [r[0], r[1], r[2]]).collect(),
+        )];
+        if let Some(a) = meta.alpha() {
+            let x0 = rows.first().map_or(1.0, |r| r[0]);
+            let x1 = rows.last().map_or(10.0, |r| r[0]);
+            series.push(Series::new(
+                format!("max[2, 1/(1−α)] = {:.2}", theory_df(a)),
+                Mark::Dashed,
+                vec![[x0, theory_df(a), f64::NAN], [x1, theory_df(a), f64::NAN]],
+            ));
+        }
+        figs.push(Figure {
+            name: "local_df".into(),
+            title: "Local fractal dimension against mass".into(),
+            x_label: "m".into(),
+            y_label: "d_f".into(),
+            log_x: true,
+            log_y: false,
+            series,
+        });
+    }
+    Ok(figs)
+}
+
+/// D_w/D against D of this run and every `with` run (fig. 6).
+fn aspect_figure(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
+    let mut figs = Vec::new();
     // 4. aspect ratio against D, this run and any others (fig. 6)
     let mut aspect = Vec::new();
     for d in std::iter::once(dir).chain(with.iter().map(PathBuf::as_path)) {
@@ -285,6 +315,12 @@ pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
         });
     }
 
+    Ok(figs)
+}
+
+/// The collapsed linear-size distribution (fig. 7 left).
+fn linear_size_figure(dir: &Path) -> Result<Vec<Figure>> {
+    let mut figs = Vec::new();
     // 5. the collapsed linear-size distribution (fig. 7 left)
     let linear = dir.join("linear_size.csv");
     if linear.is_file() {
@@ -309,6 +345,12 @@ pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
         });
     }
 
+    Ok(figs)
+}
+
+/// φ at the last output and s(t) of this run and every `with` run.
+fn engine_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
+    let mut figs = Vec::new();
     // 6. engines side by side: φ(x) at the last output and s(t)
     if !with.is_empty() {
         let (mut phi, mut growth) = (Vec::new(), Vec::new());

@@ -68,12 +68,16 @@ pub struct Exponents {
     /// The engine of the run.
     pub engine: String,
     /// Time of the last output (the fits use it).
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub t: f64,
     /// s at the last output.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub s: f64,
     /// τ of φ ~ x^−τ, least squares over `tau_window`.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub tau: f64,
     /// Its standard error from the residuals.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub tau_err: f64,
     /// `[lo, hi]` in x.
     pub tau_window: [f64; 2],
@@ -84,28 +88,39 @@ pub struct Exponents {
     /// Position of the maximum of a bell-shaped φ.
     pub x_max: Option<f64>,
     /// θ of the tail φ ~ x^−θ e^−δx (paper eq. 14).
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub theta: f64,
     /// Its standard error.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub theta_err: f64,
     /// δ of the tail.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub delta: f64,
     /// Its standard error.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub delta_err: f64,
     /// `[lo, hi]` in x.
     pub tail_window: [f64; 2],
     /// λ of ds/dt = w s^λ from successive outputs.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub lambda_growth: f64,
     /// Its standard error.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub lambda_growth_err: f64,
     /// w of the growth law.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub w: f64,
     /// p_λ = ∫ x^λ φ dx at the last output.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub p_lambda: f64,
     /// μ of the run's kernel.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub mu: f64,
     /// 2 − p_λ/w (μ = 0) or 2 + p_λ/w (μ < 0), paper §IV.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub tau_predicted: f64,
     /// RMS spread of ln φ between the outputs over `collapse_window`.
+    #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub collapse_spread: f64,
     /// `[lo, hi]` in x.
     pub collapse_window: [f64; 2],

@@ -276,10 +276,39 @@ impl KernelSetup {
             max_mass: o.max_mass,
         };
         grid.validate()?;
-        let outputs = match (o.times.clone(), o.s_values.clone()) {
-            (Some(_), Some(_)) => {
-                return Err(usage("give either output times or s-values, not both"));
-            }
+        let outputs = Self::outputs(o, kernel, init, n0, &grid)?;
+        if let Some(cap) = grid.max_mass
+            && cap < init.max_mass()
+        {
+            return Err(invalid(
+                "max_mass",
+                format!(
+                    "{cap} is below the largest initial mass {}",
+                    init.max_mass()
+                ),
+            ));
+        }
+        Ok(KernelSetup {
+            kernel,
+            init,
+            n0,
+            grid,
+            outputs,
+        })
+    }
+
+    /// The output times or s-values, checked against the kernel (the
+    /// product kernel gels at t = 1/n0), the start (s ≥ its s0) and a capped
+    /// grid (s below its largest mass).
+    fn outputs(
+        o: &RunOptions,
+        kernel: BuiltinKernel,
+        init: Init,
+        n0: f64,
+        grid: &GridSpec,
+    ) -> Result<Outputs> {
+        match (o.times.clone(), o.s_values.clone()) {
+            (Some(_), Some(_)) => Err(usage("give either output times or s-values, not both")),
             (Some(t), None) => {
                 increasing("times", &t)?;
                 if matches!(kernel, BuiltinKernel::Product) {
@@ -292,7 +321,7 @@ impl KernelSetup {
                         )));
                     }
                 }
-                Outputs::Times(t)
+                Ok(Outputs::Times(t))
             }
             (None, s) => {
                 let s = s.unwrap_or_else(|| DEFAULT_S_VALUES.to_vec());
@@ -313,27 +342,9 @@ impl KernelSetup {
                         )));
                     }
                 }
-                Outputs::SValues(s)
+                Ok(Outputs::SValues(s))
             }
-        };
-        if let Some(cap) = grid.max_mass
-            && cap < init.max_mass()
-        {
-            return Err(invalid(
-                "max_mass",
-                format!(
-                    "{cap} is below the largest initial mass {}",
-                    init.max_mass()
-                ),
-            ));
         }
-        Ok(KernelSetup {
-            kernel,
-            init,
-            n0,
-            grid,
-            outputs,
-        })
     }
 
     /// Physics caveats that make numbers grid-dependent: with ν > 1 the

@@ -385,90 +385,12 @@ fn run_point(scan: &Scan, p: &Point, root: &Path, ctl: &ScanControl) -> Result<R
         std::fs::remove_dir_all(&dir)
             .io(|| format!("cannot clear half-written {}", dir.display()))?;
     }
-    let command_line: Vec<String> = std::env::args().collect();
     let options = scan.options_of(p);
-    let name = p.name.as_str();
-    let ran = match scan.engine {
-        Engine::Ode => {
-            let problem = OdeProblem::resolve(&options)?;
-            let mut last = Instant::now();
-            crate::run_ode(&problem, command_line, |t, s| {
-                if last.elapsed().as_millis() > 100 {
-                    (ctl.progress)(name, format!("t = {t:.4}  s = {s:.4e}"));
-                    last = Instant::now();
-                }
-            })
-            .and_then(|d| d.save(Some(&dir), false).map(|_| ()))
-        }
-        Engine::Mc => {
-            let problem = McProblem::resolve(&options)?;
-            let progress = |r: usize, pr: &smolsed_mc::Process| {
-                if started.elapsed().as_secs_f64() > 1.0 {
-                    (ctl.progress)(
-                        name,
-                        format!(
-                            "run {r}: t = {:.4}  s = {:.4e}  clusters = {}",
-                            pr.t(),
-                            pr.s(),
-                            pr.clusters()
-                        ),
-                    );
-                }
-            };
-            crate::run_mc(&problem, command_line, &progress)
-                .and_then(|d| d.save(Some(&dir), false).map(|_| ()))
-        }
-        Engine::Particles => {
-            let start = if resumable {
-                Start::Resume(dir.clone())
-            } else {
-                Start::Fresh {
-                    plan: ParticleProblem::resolve(&options)?,
-                    out: Some(dir.clone()),
-                    force: false,
-                }
-            };
-            let progress = |pr: Progress| {
-                (ctl.progress)(
-                    name,
-                    format!(
-                        "run {}: s = {:.1} of {}  clusters = {}  collisions/s = {:.0}",
-                        pr.run, pr.s, pr.s_end, pr.clusters, pr.collisions_per_second
-                    ),
-                )
-            };
-            particles::particles_into_dir(start, None, None, ctl.stop, &progress, command_line)
-                .map(|_| ())
-        }
-    };
+    let ran = run_engine(scan, p, &dir, &options, resumable, ctl, started);
     if let Err(e) = ran {
         return match cannot_evolve(&e) {
             Some(reason) => {
-                let row = Row {
-                    point: p.name.clone(),
-                    alpha: p.alpha,
-                    df: options.df.or_else(|| {
-                        (scan.engine != Engine::Particles)
-                            .then(|| smolsed_kernel::self_consistent_df(p.alpha))
-                    }),
-                    df_err: None,
-                    bins_per_decade: p.bins.or(options.bins_per_decade).or_else(|| {
-                        (scan.engine != Engine::Particles)
-                            .then_some(crate::problem::DEFAULT_BINS_PER_DECADE)
-                    }),
-                    tau: None,
-                    tau_err: None,
-                    small_x_shape: None,
-                    theta: None,
-                    delta: None,
-                    lambda_growth: None,
-                    tau_predicted: None,
-                    collapse_spread: None,
-                    aspect_ratio: None,
-                    aspect_ratio_err: None,
-                    wall_seconds: started.elapsed().as_secs_f64(),
-                    note: format!("cannot evolve: {reason}"),
-                };
+                let row = skipped_row(scan, p, &options, reason, started);
                 std::fs::create_dir_all(&dir).io(|| format!("cannot create {}", dir.display()))?;
                 write_json_ordered(&dir, "point.json", &row)?;
                 Ok(row)
@@ -510,6 +432,106 @@ fn run_point(scan: &Scan, p: &Point, root: &Path, ctl: &ScanControl) -> Result<R
     };
     write_json_ordered(&dir, "point.json", &row)?;
     Ok(row)
+}
+
+/// The summary row of a point that cannot evolve: its axes and why.
+fn skipped_row(
+    scan: &Scan,
+    p: &Point,
+    options: &RunOptions,
+    reason: String,
+    started: Instant,
+) -> Row {
+    Row {
+        point: p.name.clone(),
+        alpha: p.alpha,
+        df: options.df.or_else(|| {
+            (scan.engine != Engine::Particles).then(|| smolsed_kernel::self_consistent_df(p.alpha))
+        }),
+        df_err: None,
+        bins_per_decade: p.bins.or(options.bins_per_decade).or_else(|| {
+            (scan.engine != Engine::Particles).then_some(crate::problem::DEFAULT_BINS_PER_DECADE)
+        }),
+        tau: None,
+        tau_err: None,
+        small_x_shape: None,
+        theta: None,
+        delta: None,
+        lambda_growth: None,
+        tau_predicted: None,
+        collapse_spread: None,
+        aspect_ratio: None,
+        aspect_ratio_err: None,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        note: format!("cannot evolve: {reason}"),
+    }
+}
+
+/// Runs the engine of one point into `dir`.
+fn run_engine(
+    scan: &Scan,
+    p: &Point,
+    dir: &Path,
+    options: &RunOptions,
+    resumable: bool,
+    ctl: &ScanControl,
+    started: Instant,
+) -> Result<()> {
+    let command_line: Vec<String> = std::env::args().collect();
+    let name = p.name.as_str();
+    match scan.engine {
+        Engine::Ode => {
+            let problem = OdeProblem::resolve(options)?;
+            let mut last = Instant::now();
+            crate::run_ode(&problem, command_line, |t, s| {
+                if last.elapsed().as_millis() > 100 {
+                    (ctl.progress)(name, format!("t = {t:.4}  s = {s:.4e}"));
+                    last = Instant::now();
+                }
+            })
+            .and_then(|d| d.save(Some(dir), false).map(|_| ()))
+        }
+        Engine::Mc => {
+            let problem = McProblem::resolve(options)?;
+            let progress = |r: usize, pr: &smolsed_mc::Process| {
+                if started.elapsed().as_secs_f64() > 1.0 {
+                    (ctl.progress)(
+                        name,
+                        format!(
+                            "run {r}: t = {:.4}  s = {:.4e}  clusters = {}",
+                            pr.t(),
+                            pr.s(),
+                            pr.clusters()
+                        ),
+                    );
+                }
+            };
+            crate::run_mc(&problem, command_line, &progress)
+                .and_then(|d| d.save(Some(dir), false).map(|_| ()))
+        }
+        Engine::Particles => {
+            let start = if resumable {
+                Start::Resume(dir.to_path_buf())
+            } else {
+                Start::Fresh {
+                    plan: ParticleProblem::resolve(options)?,
+                    out: Some(dir.to_path_buf()),
+                    force: false,
+                }
+            };
+            let progress = |pr: Progress| {
+                (ctl.progress)(
+                    name,
+                    format!(
+                        "run {}: s = {:.1} of {}  clusters = {}  collisions/s = {:.0}",
+                        pr.run, pr.s, pr.s_end, pr.clusters, pr.collisions_per_second
+                    ),
+                )
+            };
+            particles::particles_into_dir(start, None, None, ctl.stop, &progress, command_line)
+                .map(|_| ())
+        }
+    }
 }
 
 /// Writes `summary.csv`: the rows in scan order.

@@ -264,14 +264,8 @@ fn exact(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     Ok(out)
 }
 
-/// Grid convergence of the diffsed ODE (α = 0.55): the time to reach
-/// s = 10⁴ and τ on B = 10, 20, 40 against B = 80.
-fn convergence(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
-    let (bins, s_end): (&[u64], f64) = if ctx.quick {
-        (&[10, 20, 40], 1e3)
-    } else {
-        (&[10, 20, 40, 80], 1e4)
-    };
+/// The diffsed ODE at α = 0.55 on each grid to `s_end`: `(B, t, M0, τ)` there.
+fn convergence_runs(ctx: &Ctx, bins: &[u64], s_end: f64) -> Result<Vec<(u64, f64, f64, f64)>> {
     let mut rows = Vec::new();
     for &b in bins {
         let dir = ctx.fresh(&format!("convergence/b{b}"))?;
@@ -290,6 +284,18 @@ fn convergence(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
         let last = m.last().ok_or_else(|| usage("no outputs"))?;
         rows.push((b, last[0], last[1], e["tau"].as_f64().unwrap_or(f64::NAN)));
     }
+    Ok(rows)
+}
+
+/// Grid convergence of the diffsed ODE (α = 0.55): the time to reach
+/// s = 10⁴ and τ on B = 10, 20, 40 against B = 80.
+fn convergence(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
+    let (bins, s_end): (&[u64], f64) = if ctx.quick {
+        (&[10, 20, 40], 1e3)
+    } else {
+        (&[10, 20, 40, 80], 1e4)
+    };
+    let rows = convergence_runs(ctx, bins, s_end)?;
     let finest = *rows.last().unwrap();
     let mut out = Vec::new();
     let mut series = [Vec::new(), Vec::new()];

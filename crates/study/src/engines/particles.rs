@@ -360,6 +360,36 @@ fn results(
     let wall = started.elapsed().as_secs_f64();
     let stats = summarise(&runs.iter().map(|r| r.outputs.clone()).collect::<Vec<_>>());
     let (moments, distribution) = super::mc::ensemble_tables(grid, &stats);
+    let (clusters, projections, samples) = tables(runs);
+    let images = runs[0]
+        .samples
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let rank = runs[0].samples[..k]
+                .iter()
+                .filter(|o| o.output == s.output)
+                .count();
+            let name = format!("s{}-rank{rank}-mass{}.png", s.output, s.mass);
+            Ok((name, smolsed_plot::cluster_png(&s.rods, IMAGE_SIZE)?))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let meta = metadata(plan, runs, stats.len(), resumed, wall);
+    Ok(RunData {
+        meta: RunMeta::new(command_line, EngineMeta::Particles(meta)),
+        moments,
+        distribution,
+        particles: Some(ParticleTables {
+            clusters,
+            projections,
+            samples,
+            images,
+        }),
+    })
+}
+
+/// The cluster records, projections and samples of every run.
+fn tables(runs: &[RunState]) -> (ClusterTable, ProjectionTable, SampleTable) {
     let mut clusters = ClusterTable::default();
     let mut projections = ProjectionTable::default();
     let mut samples = SampleTable::default();
@@ -392,19 +422,17 @@ fn results(
             }
         }
     }
-    let images = runs[0]
-        .samples
-        .iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let rank = runs[0].samples[..k]
-                .iter()
-                .filter(|o| o.output == s.output)
-                .count();
-            let name = format!("s{}-rank{rank}-mass{}.png", s.output, s.mass);
-            Ok((name, smolsed_plot::cluster_png(&s.rods, IMAGE_SIZE)?))
-        })
-        .collect::<Result<Vec<_>>>()?;
+    (clusters, projections, samples)
+}
+
+/// `run.json` of a finished ensemble: the plan, counters summed over runs.
+fn metadata(
+    plan: &ParticleProblem,
+    runs: &[RunState],
+    outputs: usize,
+    resumed: bool,
+    wall: f64,
+) -> ParticleMeta {
     let mut total = Counters::default();
     for r in runs {
         let c = r.sim.counters();
@@ -413,7 +441,7 @@ fn results(
         total.collisions += c.collisions;
         total.segment_tests += c.segment_tests;
     }
-    let meta = ParticleMeta {
+    ParticleMeta {
         parameters: ParticleParameters {
             alpha: plan.alpha,
             monomers: plan.monomers,
@@ -440,20 +468,9 @@ fn results(
             segment_tests: total.segment_tests,
             wall_seconds_this_session: wall,
         },
-        outputs: stats.len(),
+        outputs,
         samples: "samples.csv: the 3 largest clusters of each run at each output, in the frame of their projection in projections.csv; images/: those of run 0 seen along -z".into(),
-    };
-    Ok(RunData {
-        meta: RunMeta::new(command_line, EngineMeta::Particles(meta)),
-        moments,
-        distribution,
-        particles: Some(ParticleTables {
-            clusters,
-            projections,
-            samples,
-            images,
-        }),
-    })
+    }
 }
 
 /// How a particle ensemble is started in a run directory.

@@ -138,3 +138,10 @@ pub fn copy_dir(from: &Path, to: &Path) -> Result<()> {
     }
     Ok(())
 }
+
+/// Reads a JSON number, or `null` as NaN (JSON has no NaN: serde_json
+/// writes a NaN as `null`, so a value that was NaN reads back as NaN).
+pub fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}

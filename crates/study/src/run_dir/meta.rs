@@ -50,8 +50,10 @@ pub struct KernelInfo {
     /// `diffsed`, `constant`, `sum` or `product`.
     pub name: String,
     /// λ: K(ci, cj) = c^λ K(i, j).
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub lambda: f64,
     /// ν of K(i, j) ~ i^μ j^ν for 1 ≪ i ≪ j.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub nu: f64,
 }
 
@@ -75,6 +77,7 @@ pub struct OdeParameters {
     /// The initial distribution.
     pub init: Init,
     /// Total initial number per unit volume.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub n0: f64,
     /// The grid's layout.
     pub grid: GridSpec,
@@ -100,6 +103,7 @@ pub struct GridInfo {
     /// Bins at the end.
     pub final_bins: usize,
     /// Top edge at the end.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub top: f64,
     /// Length of the state vector.
     pub unknowns: usize,
@@ -115,8 +119,10 @@ pub struct SolverInfo {
     /// The birth-term scheme.
     pub scheme: Scheme,
     /// Relative tolerance.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub rtol: f64,
     /// Absolute tolerance.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub atol: f64,
     /// Steps, rejections, RHS and Jacobian evaluations, wall times.
     pub stats: Stats,
@@ -126,12 +132,16 @@ pub struct SolverInfo {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Conservation {
     /// Largest |M1 + mass past the top − M1(0)| / M1(0) seen.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub max_relative_mass_drift: f64,
     /// Mass per unit volume formed past the grid's top, at the end.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub mass_past_top: f64,
     /// Number per unit volume formed past the top.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub number_past_top: f64,
     /// mass_past_top / M1(0).
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub mass_past_top_fraction: f64,
 }
 
@@ -164,6 +174,7 @@ pub struct McParameters {
     /// The initial distribution.
     pub init: Init,
     /// Total initial number per unit volume.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub n0: f64,
     /// The grid the distribution is binned on.
     pub grid: GridSpec,
@@ -178,6 +189,7 @@ pub struct McParameters {
     /// A run stops below this many clusters.
     pub min_clusters: usize,
     /// V = N/n0.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub volume: f64,
 }
 
@@ -189,10 +201,13 @@ pub struct McCounters {
     /// Proposed pairs.
     pub proposals: u64,
     /// events / proposals.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub acceptance_ratio: f64,
     /// Wall time of the ensemble.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub wall_seconds: f64,
     /// events / wall_seconds.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub events_per_second: f64,
 }
 
@@ -219,6 +234,7 @@ pub struct ParticleKernel {
     /// Always `particles`.
     pub name: String,
     /// Fall-speed exponent α.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub alpha: f64,
 }
 
@@ -226,6 +242,7 @@ pub struct ParticleKernel {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParticleParameters {
     /// Fall-speed exponent α (v = m^α / R_g).
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub alpha: f64,
     /// Primary particles per run.
     pub monomers: usize,
@@ -238,14 +255,17 @@ pub struct ParticleParameters {
     /// Seed of run 0.
     pub seed: u64,
     /// Number density (1).
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub n0: f64,
     /// Volume of a run, monomers / n0.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub volume: f64,
     /// The grid the distribution is binned on.
     pub grid: GridSpec,
     /// No kernel: the simulation's α.
     pub kernel: ParticleKernel,
     /// Rod length per monomer mass unit (1 rods, 3 rosettes).
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub mass_unit: f64,
     /// What `mass_unit` means for the files.
     pub mass_unit_is: String,
@@ -261,10 +281,12 @@ pub struct ParticleCounters {
     /// Approaches that hit.
     pub collisions: u64,
     /// collisions / close_approaches.
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub hit_fraction: f64,
     /// Rod-pair crossings tested.
     pub segment_tests: u64,
     /// Wall time of this session (a resumed run counts its own).
+    #[serde(deserialize_with = "super::nan_if_null")]
     pub wall_seconds_this_session: f64,
 }
 
