@@ -3,7 +3,8 @@
 //! translation into the library's [`RunOptions`].
 
 use clap::Args;
-use smolsed_study::{RunOptions, StudyError, usage};
+use smolsed_study::problem::ConfigFile;
+use smolsed_study::{RunOptions, StudyError};
 use std::path::PathBuf;
 
 /// Flags every engine command takes.
@@ -132,62 +133,6 @@ pub struct ParticlesArgs {
     pub resume: Option<PathBuf>,
 }
 
-/// The keys of a config file that are not run options.
-#[derive(Debug, Clone, Default)]
-pub struct FileExtras {
-    pub out: Option<PathBuf>,
-    pub force: bool,
-    pub checkpoint_every: Option<f64>,
-    pub time_limit: Option<f64>,
-}
-
-/// Reads a config file: the run options, and `out`, `force`,
-/// `checkpoint-every`, `time-limit` beside them.
-pub fn read_config_file(path: &std::path::Path) -> Result<(RunOptions, FileExtras), StudyError> {
-    let mut table: toml::Table = smolsed_study::run_dir::read_config(path)?;
-    let bad = |key: &str, e: String| {
-        usage(format!(
-            "malformed config file {}: {key}: {e}",
-            path.display()
-        ))
-    };
-    let mut extras = FileExtras::default();
-    if let Some(v) = table.remove("out") {
-        extras.out = Some(PathBuf::from(
-            v.as_str()
-                .ok_or_else(|| bad("out", "expected a string".into()))?,
-        ));
-    }
-    if let Some(v) = table.remove("force") {
-        extras.force = v
-            .as_bool()
-            .ok_or_else(|| bad("force", "expected true or false".into()))?;
-    }
-    for (key, slot) in [
-        ("checkpoint-every", &mut extras.checkpoint_every),
-        ("time-limit", &mut extras.time_limit),
-    ] {
-        if let Some(v) = table.remove(key) {
-            *slot = Some(
-                v.as_float()
-                    .or_else(|| v.as_integer().map(|i| i as f64))
-                    .ok_or_else(|| bad(key, "expected a number".into()))?,
-            );
-        }
-    }
-    let options: RunOptions =
-        toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| {
-                usage(format!(
-                    "malformed config file {}: {}",
-                    path.display(),
-                    e.message()
-                ))
-            })?;
-    Ok((options, extras))
-}
-
 impl CommonArgs {
     /// The options of this group.
     fn options(&self) -> RunOptions {
@@ -199,18 +144,18 @@ impl CommonArgs {
     }
 
     /// Merges the config file, if any, under `flags` (a flag beats the file).
-    pub fn with_config(&self, flags: RunOptions) -> Result<(RunOptions, FileExtras), StudyError> {
+    pub fn with_config(&self, flags: RunOptions) -> Result<(RunOptions, ConfigFile), StudyError> {
         match &self.config {
             Some(path) => {
-                let (file, extras) = read_config_file(path)?;
-                Ok((flags.or(file), extras))
+                let file = ConfigFile::read(path)?;
+                Ok((flags.or(file.options.clone()), file))
             }
-            None => Ok((flags, FileExtras::default())),
+            None => Ok((flags, ConfigFile::default())),
         }
     }
 
     /// The output directory and `force`, the flags beating the file.
-    pub fn out(&self, extras: &FileExtras) -> (Option<PathBuf>, bool) {
+    pub fn out(&self, extras: &ConfigFile) -> (Option<PathBuf>, bool) {
         (
             self.out.clone().or_else(|| extras.out.clone()),
             self.force || extras.force,

@@ -612,3 +612,67 @@ impl ParticleProblem {
         }
     }
 }
+
+/// A TOML config file: the run options (kebab-case keys, an unknown key is
+/// an error) and, beside them, the output directory, `force`, and the
+/// particle runs' `checkpoint-every` and `time-limit` (seconds).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ConfigFile {
+    /// The run options.
+    pub options: RunOptions,
+    /// `out`.
+    pub out: Option<std::path::PathBuf>,
+    /// `force`.
+    pub force: bool,
+    /// `checkpoint-every`.
+    pub checkpoint_every: Option<f64>,
+    /// `time-limit`.
+    pub time_limit: Option<f64>,
+}
+
+impl ConfigFile {
+    /// Reads and checks a config file; every failure is a usage error naming
+    /// the file (and the key).
+    pub fn read(path: &std::path::Path) -> Result<Self> {
+        let mut table: toml::Table = crate::run_dir::read_config(path)?;
+        let bad = |key: &str, e: &str| {
+            usage(format!(
+                "malformed config file {}: {key}: {e}",
+                path.display()
+            ))
+        };
+        let mut file = ConfigFile::default();
+        if let Some(v) = table.remove("out") {
+            file.out = Some(std::path::PathBuf::from(
+                v.as_str().ok_or_else(|| bad("out", "expected a string"))?,
+            ));
+        }
+        if let Some(v) = table.remove("force") {
+            file.force = v
+                .as_bool()
+                .ok_or_else(|| bad("force", "expected true or false"))?;
+        }
+        for (key, slot) in [
+            ("checkpoint-every", &mut file.checkpoint_every),
+            ("time-limit", &mut file.time_limit),
+        ] {
+            if let Some(v) = table.remove(key) {
+                *slot = Some(
+                    v.as_float()
+                        .or_else(|| v.as_integer().map(|i| i as f64))
+                        .ok_or_else(|| bad(key, "expected a number"))?,
+                );
+            }
+        }
+        file.options = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                usage(format!(
+                    "malformed config file {}: {}",
+                    path.display(),
+                    e.message()
+                ))
+            })?;
+        Ok(file)
+    }
+}
