@@ -1,8 +1,10 @@
-//! A Fenwick (binary indexed) tree of non-negative weights: point update
-//! and sampling an index ∝ weight in O(log n).
+//! A Fenwick (binary indexed) tree of non-negative weights: point update,
+//! append, swap-remove and sampling an index ∝ weight in O(log n), and a
+//! rebuild in O(n) that clears the round-off incremental updates leave in
+//! the partial sums.
 
 /// Weights `w_0 … w_{n−1}` with prefix sums.
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct Fenwick {
     tree: Vec<f64>,
     weights: Vec<f64>,
@@ -17,6 +19,16 @@ impl Fenwick {
         }
     }
 
+    /// Number of weights.
+    pub fn len(&self) -> usize {
+        self.weights.len()
+    }
+
+    /// Whether there are no weights.
+    pub fn is_empty(&self) -> bool {
+        self.weights.is_empty()
+    }
+
     /// Sets `w_i`.
     pub fn set(&mut self, i: usize, w: f64) {
         let delta = w - self.weights[i];
@@ -25,6 +37,53 @@ impl Fenwick {
         while k < self.tree.len() {
             self.tree[k] += delta;
             k += k & k.wrapping_neg();
+        }
+    }
+
+    /// Appends `w_n = w`.
+    pub fn push(&mut self, w: f64) {
+        if self.tree.is_empty() {
+            self.tree.push(0.0);
+        }
+        let k = self.tree.len();
+        // node k sums w over (k − lowbit(k), k]: w plus its children
+        let low = k & k.wrapping_neg();
+        let mut s = w;
+        let mut step = 1;
+        while step < low {
+            s += self.tree[k - step];
+            step <<= 1;
+        }
+        self.tree.push(s);
+        self.weights.push(w);
+    }
+
+    /// Removes `w_i`, moving the last weight into its place; returns the
+    /// weight removed.
+    pub fn swap_remove(&mut self, i: usize) -> f64 {
+        let last = self.weights.len() - 1;
+        let w = self.weights[i];
+        if i != last {
+            self.set(i, self.weights[last]);
+        }
+        // no node below the last covers it: dropping the last node is exact
+        self.weights.pop();
+        self.tree.pop();
+        w
+    }
+
+    /// Recomputes every partial sum from the weights (O(n)), so that the
+    /// sums carry only the rounding of one summation.
+    pub fn rebuild(&mut self) {
+        let n = self.weights.len();
+        self.tree.clear();
+        self.tree.resize(n + 1, 0.0);
+        for k in 1..=n {
+            self.tree[k] += self.weights[k - 1];
+            let parent = k + (k & k.wrapping_neg());
+            if parent <= n {
+                self.tree[parent] += self.tree[k];
+            }
         }
     }
 
@@ -44,7 +103,8 @@ impl Fenwick {
         s
     }
 
-    /// The index whose cumulative interval contains `u · total` (u ∈ [0, 1)).
+    /// The index whose cumulative interval contains `target` (a number in
+    /// [0, total)); zero-weight slots are never returned unless all are zero.
     pub fn sample(&self, target: f64) -> usize {
         let n = self.weights.len();
         let mut pos = 0;
@@ -87,5 +147,32 @@ mod tests {
         assert_eq!(f.sample(9.9), 4);
         f.set(4, 0.0);
         assert_eq!(f.total(), 6.0);
+    }
+
+    /// Appends and swap-removes keep every prefix sum equal to the direct
+    /// sum of the weights, and a rebuild gives the same tree.
+    #[test]
+    fn push_and_swap_remove_keep_prefix_sums() {
+        let mut f = Fenwick::default();
+        let mut w: Vec<f64> = Vec::new();
+        for k in 0..300u32 {
+            let x = f64::from((k * 37) % 11);
+            f.push(x);
+            w.push(x);
+            if k % 3 == 2 {
+                let i = ((k * 13) as usize) % w.len();
+                assert_eq!(f.swap_remove(i), w.swap_remove(i));
+            }
+            assert_eq!(f.len(), w.len());
+            assert_eq!(f.total(), w.iter().sum::<f64>());
+            let cut = w.len() / 2;
+            let target = w[..cut].iter().sum::<f64>();
+            if w[cut] > 0.0 {
+                assert_eq!(f.sample(target), cut, "after {k} pushes");
+            }
+        }
+        let before = f.tree.clone();
+        f.rebuild();
+        assert_eq!(f.tree, before, "small integers sum exactly either way");
     }
 }

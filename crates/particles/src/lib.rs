@@ -2,9 +2,9 @@
 //! thickness, rigid clusters of rods with their mass, centre of mass,
 //! radius of gyration and enclosing radius, fall speed v = m^α / R_g, and
 //! the collision test along one random close-approach trajectory.
-//! The event loop samples close approaches ∝ Γ_ij (paper eq. 1) by
-//! thinning against a factorised majorant, and joins clusters rigidly at
-//! the first contact.
+//! The event loop samples close approaches at rate Γ_ij / V (paper eq. 1)
+//! by thinning against a majorant by speed class, exact in the radii, and
+//! joins clusters rigidly at the first contact.
 
 mod cluster;
 mod collision;
@@ -12,6 +12,7 @@ mod fenwick;
 mod geometry;
 mod projection;
 mod simulation;
+pub mod speed_classes;
 
 pub use cluster::{Cluster, Rod};
 pub use collision::{

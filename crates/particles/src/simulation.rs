@@ -1,9 +1,9 @@
 //! The event loop of the paper's simulation (§III): close approaches
-//! sampled ∝ Γ_ij = π (r_i + r_j)² |v_i − v_j| (eq. 1) by thinning against
-//! the factorised majorant 2π (r_i² + r_j²)(v_i + v_j) ≥ Γ_ij, one trajectory
-//! per approach, rigid sticking on a hit.
+//! sampled at rate Γ_ij / V, Γ_ij = π (r_i + r_j)² |v_i − v_j| (eq. 1), by
+//! thinning against the speed-class majorant of [`crate::speed_classes`],
+//! one trajectory per approach, rigid sticking on a hit.
 
-use crate::fenwick::Fenwick;
+use crate::speed_classes::SpeedClasses;
 use crate::{Cluster, Rod, Rotation, Vec3, Workspace, trial_in};
 use rand::RngExt;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -96,11 +96,9 @@ pub struct Simulation {
     alpha: f64,
     volume: f64,
     slots: Vec<Option<Cluster>>,
-    alive: Vec<usize>,
-    position: Vec<usize>,
-    r2: Fenwick,
-    v: Fenwick,
-    r2v: Fenwick,
+    alive: Vec<u32>,
+    position: Vec<u32>,
+    classes: SpeedClasses,
     t: f64,
     mass: f64,
     mass2: f64,
@@ -153,11 +151,9 @@ impl Simulation {
             alpha,
             volume,
             slots: Vec::with_capacity(n),
-            alive: (0..n).collect(),
-            position: (0..n).collect(),
-            r2: Fenwick::new(n),
-            v: Fenwick::new(n),
-            r2v: Fenwick::new(n),
+            alive: (0..n as u32).collect(),
+            position: (0..n as u32).collect(),
+            classes: SpeedClasses::new(n),
             t: 0.0,
             mass: clusters.iter().map(|c| c.mass).sum(),
             mass2: clusters.iter().map(|c| c.mass * c.mass).sum(),
@@ -174,22 +170,17 @@ impl Simulation {
     }
 
     fn put(&mut self, i: usize, c: Cluster) {
-        let (r2, v) = (c.r_enc * c.r_enc, c.fall_speed(self.alpha));
-        self.r2.set(i, r2);
-        self.v.set(i, v);
-        self.r2v.set(i, r2 * v);
+        self.classes.insert(i, c.r_enc, c.fall_speed(self.alpha));
         self.slots[i] = Some(c);
     }
 
     fn take(&mut self, i: usize) -> Cluster {
-        self.r2.set(i, 0.0);
-        self.v.set(i, 0.0);
-        self.r2v.set(i, 0.0);
-        let p = self.position[i];
+        self.classes.remove(i);
+        let p = self.position[i] as usize;
         let last = *self.alive.last().unwrap();
         self.alive.swap_remove(p);
-        if last != i {
-            self.position[last] = p;
+        if last as usize != i {
+            self.position[last as usize] = p as u32;
         }
         self.slots[i].take().expect("a live cluster")
     }
@@ -221,7 +212,9 @@ impl Simulation {
 
     /// The live clusters.
     pub fn live(&self) -> impl Iterator<Item = &Cluster> {
-        self.alive.iter().map(|&i| self.slots[i].as_ref().unwrap())
+        self.alive
+            .iter()
+            .map(|&i| self.slots[i as usize].as_ref().unwrap())
     }
 
     /// A uniformly random rotation from the run's own stream.
@@ -242,7 +235,7 @@ impl Simulation {
 
     /// Errors if all clusters fall at the same speed.
     pub fn check_motion(&self) -> Result<(), ParticleError> {
-        let speeds = self.alive.iter().map(|&i| self.v.get(i));
+        let speeds = self.alive.iter().map(|&i| self.classes.v(i as usize));
         let (lo, hi) = speeds.fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
         if hi - lo <= 1e-12 * hi {
             Err(ParticleError::NoRelativeMotion)
@@ -251,47 +244,34 @@ impl Simulation {
         }
     }
 
-    /// A pair `(i, j)`, `i ≠ j`, drawn with probability ∝
-    /// `(r_i² + r_j²)(v_i + v_j)`, plus the majorant total rate; `None` for
-    /// a fictitious diagonal proposal (rejected, but its time counts).
+    /// A pair `(i, j)` of cluster slots, `i ≠ j`, drawn from the majorant
+    /// M_ij = π (r_i + r_j)² D_ab / V of [`crate::speed_classes`] (D_ab the
+    /// speed bound of the pair's speed classes), with the majorant's total
+    /// rate Σ M_ij (per unit time). `(None, 0.0)` when no pair can approach.
     pub fn propose_pair(&mut self) -> (Option<(usize, usize)>, f64) {
-        let n = self.alive.len() as f64;
-        let (sa, sb, sab) = (self.r2.total(), self.v.total(), self.r2v.total());
-        let w1 = sab * (n - 1.0);
-        let w3 = sa * sb;
-        let rate = 2.0 * std::f64::consts::PI * (w1 + w3) / self.volume;
-        let u: f64 = self.rng.random();
-        let pair = if u * (w1 + w3) < w1 {
-            let i = self.r2v.sample(self.rng.random::<f64>() * sab);
-            loop {
-                let j = self.alive[self.rng.random_range(0..self.alive.len())];
-                if j != i {
-                    break Some((i, j));
-                }
-            }
-        } else {
-            let i = self.r2.sample(self.rng.random::<f64>() * sa);
-            let j = self.v.sample(self.rng.random::<f64>() * sb);
-            (i != j).then_some((i, j))
-        };
-        (pair, rate)
+        let p = self.classes.propose(&mut self.rng);
+        (p.pair, std::f64::consts::PI * p.total / self.volume)
     }
 
-    /// One proposal from the majorant: advances time and returns the pair if
-    /// it is accepted as a close approach (probability Γ_ij / majorant), so
-    /// that approaches occur at rate Γ_ij / V exactly.
+    /// One proposal from the majorant: advances time by an exponential
+    /// waiting time of the majorant's total rate and returns the pair if it
+    /// is accepted as a close approach (probability Γ_ij / M_ij =
+    /// |v_i − v_j| / D_ab), so that approaches occur at rate Γ_ij / V
+    /// exactly. `None` without advancing time when no pair can approach
+    /// (fewer than two clusters, or all at one speed).
     pub fn approach(&mut self) -> Option<(usize, usize)> {
-        let (pair, rate) = self.propose_pair();
+        let p = self.classes.propose(&mut self.rng);
+        if p.total <= 0.0 {
+            return None;
+        }
+        let rate = std::f64::consts::PI * p.total / self.volume;
         let u: f64 = self.rng.random();
         self.t -= (1.0 - u).ln() / rate;
         self.counters.proposals += 1;
-        let (i, j) = pair?;
-        // the cached r² and v of the trees: no pow, no pointer chase
-        let (ri2, rj2, vi, vj) = (self.r2.get(i), self.r2.get(j), self.v.get(i), self.v.get(j));
-        let majorant = 2.0 * (ri2 + rj2) * (vi + vj);
-        let r = ri2.sqrt() + rj2.sqrt();
-        let gamma = r * r * (vi - vj).abs();
-        (self.rng.random::<f64>() * majorant < gamma).then_some((i, j))
+        let (i, j) = p.pair?;
+        // the cached speeds: no pow, no pointer chase
+        let dv = (self.classes.v(i) - self.classes.v(j)).abs();
+        (self.rng.random::<f64>() * p.bound < dv).then_some((i, j))
     }
 
     /// One proposal: advances time, tests a close approach, and joins the
@@ -315,7 +295,7 @@ impl Simulation {
                 break j;
             }
         };
-        self.try_join(i, j)
+        self.try_join(i as usize, j as usize)
     }
 
     /// One trajectory for the pair (i, j); joins them on a hit.
@@ -344,8 +324,8 @@ impl Simulation {
         self.take(j);
         self.take(i);
         // i keeps its slot and re-enters the live list
-        self.position[i] = self.alive.len();
-        self.alive.push(i);
+        self.position[i] = self.alive.len() as u32;
+        self.alive.push(i as u32);
         self.put(i, joined);
         self.mass2 += 2.0 * ma * mb;
         self.counters.collisions += 1;

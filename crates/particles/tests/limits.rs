@@ -41,7 +41,7 @@ fn growth_by_single_rods_tends_to_compact_clusters() {
     let mut history = Vec::new();
     let mut k = 0usize;
     while c.rods.len() < 3000 {
-        let length = if k % 2 == 0 { 1.0 } else { 2.0 };
+        let length = if k.is_multiple_of(2) { 1.0 } else { 2.0 };
         let rod = Cluster::rod(length, &Rotation::random(&mut rng));
         if let Some(contact) = trial(&c, &rod, &mut rng) {
             c = Cluster::new(contact.rods);
