@@ -210,6 +210,18 @@ impl Simulation {
         &self.records
     }
 
+    /// The cluster in slot `i`, `None` for a slot a join emptied; slots
+    /// are the indices that [`Simulation::approach`] and
+    /// [`Simulation::propose_pair`] return.
+    pub fn cluster(&self, i: usize) -> Option<&Cluster> {
+        self.slots[i].as_ref()
+    }
+
+    /// Number of slots, live or emptied (the initial number of clusters).
+    pub fn slots(&self) -> usize {
+        self.slots.len()
+    }
+
     /// The live clusters.
     pub fn live(&self) -> impl Iterator<Item = &Cluster> {
         self.alive
