@@ -22,8 +22,78 @@ impl Rod {
     }
 }
 
+/// Rods per block of a cluster's spatial index: clusters of at most this
+/// many rods have no blocks, larger ones blocks of at most this many rods.
+pub const BLOCK_RODS: usize = 16;
+
+/// A run of consecutive rods of a cluster, `rods[start..end]` (`start` the
+/// previous block's `end`), inside the sphere of centre `centre` and radius
+/// `radius` (the cluster's own frame, rod lengths' units). A trial rotates
+/// only the rods of blocks whose projected sphere can meet the other
+/// cluster.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub(crate) struct Block {
+    pub centre: Vec3,
+    pub radius: f64,
+    pub end: u32,
+}
+
+impl Block {
+    /// The sphere around `rods` (centre of their ends' bounding box) ending at
+    /// index `end`.
+    fn around(rods: &[Rod], end: usize) -> Block {
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for p in rods.iter().flat_map(|r| [r.a, r.b]) {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p.0[k]);
+                hi[k] = hi[k].max(p.0[k]);
+            }
+        }
+        let centre = Vec3(std::array::from_fn(|k| 0.5 * (lo[k] + hi[k])));
+        let radius = rods
+            .iter()
+            .flat_map(|r| [r.a, r.b])
+            .map(|p| p.minus(centre).norm2())
+            .fold(0.0, f64::max)
+            .sqrt();
+        Block {
+            centre,
+            radius,
+            end: end as u32,
+        }
+    }
+}
+
+/// Orders `rods` into spatially compact runs of at most [`BLOCK_RODS`] by
+/// recursive median splits of the rod centres along the widest axis, and
+/// returns the blocks (`offset` added to their ends).
+fn build_blocks(rods: &mut [Rod], offset: usize, out: &mut Vec<Block>) {
+    if rods.len() <= BLOCK_RODS {
+        out.push(Block::around(rods, offset + rods.len()));
+        return;
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for c in rods.iter().map(Rod::centre) {
+        for k in 0..3 {
+            lo[k] = lo[k].min(c.0[k]);
+            hi[k] = hi[k].max(c.0[k]);
+        }
+    }
+    let axis = (0..3)
+        .max_by(|&i, &j| (hi[i] - lo[i]).total_cmp(&(hi[j] - lo[j])))
+        .unwrap();
+    // a multiple of the block size, so that blocks stay full
+    let half = rods.len().div_ceil(2 * BLOCK_RODS) * BLOCK_RODS;
+    let key = |r: &Rod| r.a.0[axis] + r.b.0[axis];
+    rods.select_nth_unstable_by(half, |p, q| key(p).total_cmp(&key(q)));
+    let (left, right) = rods.split_at_mut(half);
+    build_blocks(left, offset, out);
+    build_blocks(right, offset + half, out);
+}
+
 /// A rigid cluster: rods, mass (total length), centre of mass, radius of
-/// gyration and enclosing radius (paper §III and the particle issue).
+/// gyration and enclosing radius (paper §III and the particle issue), and a
+/// spatial index of its rods for the collision trials.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Cluster {
     /// The rods, in the cluster's own frame.
@@ -36,11 +106,42 @@ pub struct Cluster {
     pub rg: f64,
     /// Largest distance from the centre of mass to a rod end.
     pub r_enc: f64,
+    /// Blocks of consecutive rods (empty for at most [`BLOCK_RODS`] rods).
+    blocks: Vec<Block>,
 }
 
 impl Cluster {
-    /// A cluster of `rods` with its derived quantities.
+    /// A cluster of `rods` with its derived quantities; rods beyond
+    /// [`BLOCK_RODS`] are reordered into spatially compact blocks (the centre
+    /// of mass, R_g and r are computed in the given order first).
     pub fn new(rods: Vec<Rod>) -> Self {
+        Self::with_blocks(rods, Vec::new())
+    }
+
+    /// [`Cluster::new`] with `blocks` of the rods as they come (their ends
+    /// increasing, the last equal to the number of rods), kept unless they
+    /// are more than twice as many as a fresh index would have, which is
+    /// then built.
+    pub(crate) fn with_blocks(rods: Vec<Rod>, blocks: Vec<Block>) -> Self {
+        let mut c = Self::derived(rods);
+        let n = c.rods.len();
+        if n > BLOCK_RODS {
+            c.blocks = blocks;
+            if c.blocks.is_empty() || c.blocks.len() > 2 * n.div_ceil(BLOCK_RODS) + 2 {
+                c.blocks.clear();
+                build_blocks(&mut c.rods, 0, &mut c.blocks);
+            }
+            debug_assert_eq!(c.blocks.last().map(|b| b.end as usize), Some(n));
+        }
+        c
+    }
+
+    /// The blocks of the spatial index (empty for small clusters).
+    pub(crate) fn blocks(&self) -> &[Block] {
+        &self.blocks
+    }
+
+    fn derived(rods: Vec<Rod>) -> Self {
         let mass: f64 = rods.iter().map(Rod::length).sum();
         let com = rods
             .iter()
@@ -68,6 +169,7 @@ impl Cluster {
             com,
             rg: rg2.sqrt(),
             r_enc,
+            blocks: Vec::new(),
         }
     }
 
@@ -79,6 +181,16 @@ impl Cluster {
         Cluster {
             mass,
             ..Cluster::new(rods)
+        }
+    }
+
+    /// A joined cluster from a [`crate::Contact`], with the exact `mass` of
+    /// its monomers; the parents' blocks are kept (see
+    /// [`Cluster::new`] for when they are rebuilt).
+    pub fn from_contact(contact: crate::Contact, mass: f64) -> Self {
+        Cluster {
+            mass,
+            ..Self::with_blocks(contact.rods, contact.blocks)
         }
     }
 
@@ -119,6 +231,66 @@ impl Cluster {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::SeedableRng;
+
+    /// Clusters grown by trial joins keep blocks that cover their rods in
+    /// order and whose spheres hold every rod end (to the rounding the
+    /// trials allow for), through kept and rebuilt indices alike.
+    #[test]
+    fn blocks_cover_their_rods() {
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(4);
+        let mut ws = crate::Workspace::default();
+        let mut layer: Vec<Cluster> = (0..512)
+            .map(|i| Cluster::rod(1.0 + (i % 2) as f64, &Rotation::random(&mut rng)))
+            .collect();
+        // and one cluster fed single rods, whose blocks are rebuilt often
+        let mut fed = layer[0].clone();
+        let mut checked = 0;
+        while layer.len() > 1 {
+            let mut next = Vec::new();
+            for p in layer.chunks(2) {
+                let joined = loop {
+                    if let Some(c) = crate::trial_in(&p[0], &p[1], &mut rng, &mut ws) {
+                        break Cluster::from_contact(c, p[0].mass + p[1].mass);
+                    }
+                };
+                next.push(joined);
+            }
+            layer = next;
+            for _ in 0..80 {
+                let rod = Cluster::rod(2.0, &Rotation::random(&mut rng));
+                if let Some(c) = crate::trial_in(&fed, &rod, &mut rng, &mut ws) {
+                    fed = Cluster::from_contact(c, fed.mass + 2.0);
+                }
+            }
+            for c in layer.iter().chain([&fed]) {
+                let n = c.rods.len();
+                if n <= BLOCK_RODS {
+                    assert!(c.blocks().is_empty());
+                    continue;
+                }
+                let mut start = 0;
+                for b in c.blocks() {
+                    assert!(b.end as usize > start && b.end as usize <= n);
+                    for r in &c.rods[start..b.end as usize] {
+                        for p in [r.a, r.b] {
+                            let d = p.minus(b.centre).norm2().sqrt();
+                            assert!(d <= b.radius * (1.0 + 1e-12) + 1e-12, "{d} > {}", b.radius);
+                        }
+                    }
+                    start = b.end as usize;
+                }
+                assert_eq!(start, n);
+                assert!(c.blocks().len() <= 2 * n.div_ceil(BLOCK_RODS) + 2);
+                checked += 1;
+            }
+        }
+        assert!(
+            checked > 10 && fed.rods.len() > 100,
+            "{checked}, {}",
+            fed.rods.len()
+        );
+    }
 
     #[test]
     fn a_single_rod() {

@@ -7,7 +7,16 @@
 //! side's candidates are binned in a flat 2-D grid, and each rod of the other
 //! side is tested only against the rods sharing a cell with its box. The
 //! exhaustive all-pairs search stays as the reference it is tested against.
+//!
+//! A trial does not rotate every rod of a large cluster: the clusters' blocks
+//! (runs of rods inside a sphere) are projected first, and only the rods of
+//! blocks whose projected disc meets the overlap of the two clusters'
+//! projected discs are placed and searched. A rod crossing a rod of the
+//! other cluster projects into both clusters' shadows, so into the overlap,
+//! and its block's disc contains it: no crossing is lost, and the first
+//! contact is the one the search over all rods finds.
 
+use crate::cluster::Block;
 use crate::{Cluster, Rod, Rotation, Vec3};
 use rand::RngExt;
 
@@ -19,6 +28,8 @@ pub struct Contact {
     pub rods: Vec<Rod>,
     /// Index in `rods` of the touching rod of `a` and of `b`.
     pub touching: (usize, usize),
+    /// The parents' blocks in the common frame, ends indexing `rods`.
+    pub(crate) blocks: Vec<Block>,
 }
 
 /// The first contact of a falling rod set on a fixed one: the vertical gap
@@ -123,8 +134,95 @@ pub struct Workspace {
     cell_start: Vec<u32>,
     cell_items: Vec<u32>,
     stamp: Vec<u32>,
+    discs_a: Vec<Disc>,
+    discs_b: Vec<Disc>,
+    index_a: Vec<u32>,
+    index_b: Vec<u32>,
     /// Crossing tests done so far (for the cost counters).
     pub tests: u64,
+    /// Rods placed (rotated and moved) by trials so far (for the cost
+    /// counters).
+    pub placed: u64,
+}
+
+/// The projection of a block on the plane perpendicular to the fall: a disc
+/// around `(x, y)` of radius `r`, for `rods[start..end]`.
+#[derive(Debug, Clone, Copy)]
+struct Disc {
+    x: f64,
+    y: f64,
+    r: f64,
+    start: u32,
+    end: u32,
+}
+
+impl Disc {
+    fn bounds(&self) -> Box2 {
+        Box2 {
+            lo: [self.x - self.r, self.y - self.r],
+            hi: [self.x + self.r, self.y + self.r],
+        }
+    }
+}
+
+/// Relative and absolute widening of the block spheres, for the rounding of
+/// rotating a centre instead of each rod end.
+const DISC_SLACK: (f64, f64) = (1e-9, 1e-9);
+
+/// The projected discs of `c`'s blocks (one disc of radius r_enc around the
+/// centre of mass for a cluster without blocks) after `rotation` about the
+/// centre of mass and a move of it to `at`.
+fn discs(c: &Cluster, rotation: &Rotation, at: Vec3, out: &mut Vec<Disc>) {
+    out.clear();
+    let widen = |r: f64| r * (1.0 + DISC_SLACK.0) + DISC_SLACK.1;
+    if c.blocks().is_empty() {
+        out.push(Disc {
+            x: at.0[0],
+            y: at.0[1],
+            r: widen(c.r_enc),
+            start: 0,
+            end: c.rods.len() as u32,
+        });
+        return;
+    }
+    let mut start = 0;
+    for b in c.blocks() {
+        let p = rotation.apply(b.centre.minus(c.com)).plus(at);
+        out.push(Disc {
+            x: p.0[0],
+            y: p.0[1],
+            r: widen(b.radius),
+            start,
+            end: b.end,
+        });
+        start = b.end;
+    }
+}
+
+/// The rods of `c` in the blocks whose disc meets `window`, placed, with
+/// their indices in `c.rods` (increasing).
+fn place_kept(
+    c: &Cluster,
+    rotation: &Rotation,
+    at: Vec3,
+    discs: &[Disc],
+    window: &Box2,
+    rods: &mut Vec<Rod>,
+    index: &mut Vec<u32>,
+) {
+    rods.clear();
+    index.clear();
+    let place = |p: Vec3| rotation.apply(p.minus(c.com)).plus(at);
+    for d in discs.iter().filter(|d| d.bounds().meets(window)) {
+        for k in d.start..d.end {
+            let r = &c.rods[k as usize];
+            rods.push(Rod {
+                a: place(r.a),
+                b: place(r.b),
+            });
+            index.push(k);
+        }
+    }
 }
 
 /// The largest grid side, in cells.
@@ -264,16 +362,63 @@ pub fn trial_in(
     );
     // far above: every rod of b is higher than every rod of a
     let lift = 2.0 * radius + 1.0;
+    let (at_a, at_b) = (
+        Vec3([0.0; 3]),
+        Vec3([rho * phi.cos(), rho * phi.sin(), lift]),
+    );
     let mut rods_a = std::mem::take(&mut ws.rods_a);
     let mut rods_b = std::mem::take(&mut ws.rods_b);
-    a.place_into(&ra, Vec3([0.0; 3]), &mut rods_a);
-    b.place_into(
-        &rb,
-        Vec3([rho * phi.cos(), rho * phi.sin(), lift]),
-        &mut rods_b,
-    );
-    let found = first_contact(&rods_a, &rods_b, ws);
+    let culled = !(a.blocks().is_empty() && b.blocks().is_empty());
+    let found = if culled {
+        let (mut da, mut db) = (
+            std::mem::take(&mut ws.discs_a),
+            std::mem::take(&mut ws.discs_b),
+        );
+        discs(a, &ra, at_a, &mut da);
+        discs(b, &rb, at_b, &mut db);
+        let shadow = |d: &[Disc]| {
+            d.iter().fold(Box2::EMPTY, |mut acc, d| {
+                let x = d.bounds();
+                for k in 0..2 {
+                    acc.lo[k] = acc.lo[k].min(x.lo[k]);
+                    acc.hi[k] = acc.hi[k].max(x.hi[k]);
+                }
+                acc
+            })
+        };
+        let (sa, sb) = (shadow(&da), shadow(&db));
+        let found = if sa.meets(&sb) {
+            let window = sa.intersection(&sb);
+            let (mut ia, mut ib) = (
+                std::mem::take(&mut ws.index_a),
+                std::mem::take(&mut ws.index_b),
+            );
+            place_kept(a, &ra, at_a, &da, &window, &mut rods_a, &mut ia);
+            place_kept(b, &rb, at_b, &db, &window, &mut rods_b, &mut ib);
+            ws.placed += (rods_a.len() + rods_b.len()) as u64;
+            let found = first_contact(&rods_a, &rods_b, ws)
+                .map(|(gap, i, j)| (gap, ia[i] as usize, ib[j] as usize));
+            ws.index_a = ia;
+            ws.index_b = ib;
+            found
+        } else {
+            None
+        };
+        ws.discs_a = da;
+        ws.discs_b = db;
+        found
+    } else {
+        a.place_into(&ra, at_a, &mut rods_a);
+        b.place_into(&rb, at_b, &mut rods_b);
+        ws.placed += (rods_a.len() + rods_b.len()) as u64;
+        first_contact(&rods_a, &rods_b, ws)
+    };
     let contact = found.map(|(gap, i, j)| {
+        if culled {
+            a.place_into(&ra, at_a, &mut rods_a);
+            b.place_into(&rb, at_b, &mut rods_b);
+            ws.placed += (rods_a.len() + rods_b.len()) as u64;
+        }
         let drop = Vec3([0.0, 0.0, -gap]);
         let mut rods = Vec::with_capacity(rods_a.len() + rods_b.len());
         rods.extend_from_slice(&rods_a);
@@ -281,12 +426,37 @@ pub fn trial_in(
             a: r.a.plus(drop),
             b: r.b.plus(drop),
         }));
+        let mut blocks = Vec::new();
+        if rods.len() > crate::cluster::BLOCK_RODS {
+            joined_blocks(a, &ra, at_a, 0, &mut blocks);
+            joined_blocks(b, &rb, at_b.plus(drop), a.rods.len(), &mut blocks);
+        }
         Contact {
             rods,
             touching: (i, rods_a.len() + j),
+            blocks,
         }
     });
     ws.rods_a = rods_a;
     ws.rods_b = rods_b;
     contact
+}
+
+/// The blocks of `c` (one block around the whole of a cluster without
+/// blocks) rotated by `rotation` about the centre of mass, moved to `at`,
+/// their ends shifted by `offset`, appended to `out`.
+fn joined_blocks(c: &Cluster, rotation: &Rotation, at: Vec3, offset: usize, out: &mut Vec<Block>) {
+    if c.blocks().is_empty() {
+        out.push(Block {
+            centre: at,
+            radius: c.r_enc,
+            end: (offset + c.rods.len()) as u32,
+        });
+        return;
+    }
+    out.extend(c.blocks().iter().map(|b| Block {
+        centre: rotation.apply(b.centre.minus(c.com)).plus(at),
+        radius: b.radius,
+        end: b.end + offset as u32,
+    }));
 }

@@ -14,7 +14,7 @@ mod projection;
 mod simulation;
 pub mod speed_classes;
 
-pub use cluster::{Cluster, Rod};
+pub use cluster::{BLOCK_RODS, Cluster, Rod};
 pub use collision::{
     Contact, FirstContact, Workspace, first_contact, first_contact_exhaustive, trial, trial_in,
 };

@@ -66,6 +66,9 @@ pub struct Counters {
     pub collisions: u64,
     /// Rod-pair crossings tested.
     pub segment_tests: u64,
+    /// Rods rotated and moved into place by the trials (the rods of the
+    /// blocks a trial searches, and every rod of both clusters on a hit).
+    pub rods_placed: u64,
 }
 
 /// Errors of the simulation.
@@ -247,7 +250,7 @@ impl Simulation {
 
     /// Errors if all clusters fall at the same speed.
     pub fn check_motion(&self) -> Result<(), ParticleError> {
-        let speeds = self.alive.iter().map(|&i| self.classes.v(i as usize));
+        let speeds = self.classes.speeds();
         let (lo, hi) = speeds.fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
         if hi - lo <= 1e-12 * hi {
             Err(ParticleError::NoRelativeMotion)
@@ -262,7 +265,8 @@ impl Simulation {
     /// rate Σ M_ij (per unit time). `(None, 0.0)` when no pair can approach.
     pub fn propose_pair(&mut self) -> (Option<(usize, usize)>, f64) {
         let p = self.classes.propose(&mut self.rng);
-        (p.pair, std::f64::consts::PI * p.total / self.volume)
+        let pair = p.pair.map(|((i, _), (j, _))| (i, j));
+        (pair, std::f64::consts::PI * p.total / self.volume)
     }
 
     /// One proposal from the majorant: advances time by an exponential
@@ -280,9 +284,9 @@ impl Simulation {
         let u: f64 = self.rng.random();
         self.t -= (1.0 - u).ln() / rate;
         self.counters.proposals += 1;
-        let (i, j) = p.pair?;
+        let ((i, vi), (j, vj)) = p.pair?;
         // the cached speeds: no pow, no pointer chase
-        let dv = (self.classes.v(i) - self.classes.v(j)).abs();
+        let dv = (vi - vj).abs();
         (self.rng.random::<f64>() * p.bound < dv).then_some((i, j))
     }
 
@@ -318,13 +322,15 @@ impl Simulation {
         );
         self.counters.approaches += 1;
         self.workspace.tests = 0;
+        self.workspace.placed = 0;
         let found = trial_in(a, b, &mut self.rng, &mut self.workspace);
         self.counters.segment_tests += self.workspace.tests;
+        self.counters.rods_placed += self.workspace.placed;
         let Some(contact) = found else {
             return false;
         };
         let (ma, mb) = (a.mass, b.mass);
-        let joined = Cluster::with_mass(contact.rods, ma + mb);
+        let joined = Cluster::from_contact(contact, ma + mb);
         self.records.push(ClusterRecord {
             t: self.t,
             mass: joined.mass,

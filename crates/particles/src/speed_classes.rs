@@ -15,63 +15,170 @@
 //! with n the count, S1 = Σ r and S2 = Σ r² of a class (the same-class bound
 //! counts the diagonal i = j of the cross term, whose draws are redrawn).
 //! A class pair is drawn ∝ D_ab P_ab from a small table, one of the three
-//! terms ∝ its weight, and the members from per-class Fenwick trees by r², by
-//! r or uniformly, so a pair is proposed at rate M_ij exactly; it is accepted
-//! with probability |v_i − v_j| / D_ab = Γ_ij / M_ij.
+//! terms ∝ its weight, and the members by r², by r or uniformly, so a pair is
+//! proposed at rate M_ij exactly; it is accepted with probability
+//! |v_i − v_j| / D_ab = Γ_ij / M_ij.
 //!
-//! The bounds v⁻, v⁺ only widen when a cluster enters a class and are reset
-//! to the members' extremes when the class's trees are rebuilt, so they
-//! always bound the speeds present. Incremental sums drift by round-off; a
-//! class's trees are rebuilt after as many updates as it has members (plus a
+//! A class keeps its members in radius bins a factor √2 wide, each with its
+//! count, Σ r, Σ r² and a bound r⁺ on its radii: a member ∝ r is a bin drawn
+//! ∝ its Σ r and a uniform member of it accepted with probability r / r⁺
+//! (∝ r² likewise, with r² / r⁺²), which accepts at least 1/√2 (1/2) of the
+//! draws and touches one member, not a tree.
+//!
+//! The bounds v⁻, v⁺ and r⁺ only widen when a cluster enters and are reset
+//! to the members' extremes when the sums are recomputed, so they always
+//! bound what is present. Incremental sums drift by round-off; a bin's sums
+//! are recomputed after as many updates as it has members (plus a
 //! constant), and the class table is recomputed from the classes every
 //! [`TABLE_RESYNC`] refreshes, so every sum carries at most the rounding of a
 //! bounded number of updates.
 
-use crate::fenwick::Fenwick;
 use rand::RngExt;
 
 /// Width of a speed class in ln v: a class spans a factor e^{1/32} ≈ 1.032
 /// in fall speed.
 pub const CLASS_WIDTH: f64 = 1.0 / 32.0;
 
+/// Width of a radius bin in log₂ r: a bin spans a factor √2 in enclosing
+/// radius.
+pub const RADIUS_BIN_WIDTH: f64 = 0.5;
+
 /// Class refreshes between two recomputations of the whole class table.
 pub const TABLE_RESYNC: u64 = 4096;
 
-/// Updates of a class beyond its member count after which its trees are
-/// rebuilt.
-const TREE_SLACK: usize = 256;
+/// Updates of a radius bin (a class) beyond its member count after which
+/// its sums (its speed bounds) are recomputed.
+const SUM_SLACK: usize = 64;
 
-/// The clusters of one speed class.
+/// A live cluster in a class: its slot, enclosing radius r and speed v.
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
+struct Member {
+    slot: u32,
+    r: f64,
+    v: f64,
+}
+
+/// The members of a class whose radii fall in one bin.
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
-struct Class {
-    /// Slot of each member.
-    members: Vec<u32>,
-    /// Enclosing radius r of each member.
-    r: Fenwick,
-    /// r² of each member.
-    r2: Fenwick,
-    /// Lower bound on the members' speeds.
-    v_lo: f64,
-    /// Upper bound on the members' speeds.
-    v_hi: f64,
-    /// Updates since the trees were last rebuilt.
-    updates: usize,
-    /// Σ r and Σ r² as the trees give them.
+struct RadiusBin {
+    /// Bin index, ⌊log₂ r / [`RADIUS_BIN_WIDTH`]⌋.
+    index: i32,
+    members: Vec<Member>,
+    /// Σ r and Σ r² of the members.
     s1: f64,
     s2: f64,
+    /// Upper bound on the members' radii.
+    r_max: f64,
+    /// Updates since the sums were last recomputed.
+    updates: usize,
+}
+
+impl RadiusBin {
+    fn n(&self) -> f64 {
+        self.members.len() as f64
+    }
+
+    /// Recomputes the sums and the bound from the members.
+    fn recompute(&mut self) {
+        let (mut s1, mut s2, mut r_max) = (0.0, 0.0, 0.0f64);
+        for m in &self.members {
+            s1 += m.r;
+            s2 += m.r * m.r;
+            r_max = r_max.max(m.r);
+        }
+        (self.s1, self.s2, self.r_max, self.updates) = (s1, s2, r_max, 0);
+    }
+}
+
+/// The clusters of one speed class, in radius bins.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct Class {
+    bins: Vec<RadiusBin>,
+    /// Number of members, Σ r and Σ r² over the bins.
+    n: usize,
+    s1: f64,
+    s2: f64,
+    /// Lower and upper bounds on the members' speeds.
+    v_lo: f64,
+    v_hi: f64,
+    /// Updates since the speed bounds were last reset.
+    updates: usize,
+}
+
+impl Default for Class {
+    fn default() -> Self {
+        Class {
+            bins: Vec::new(),
+            n: 0,
+            s1: 0.0,
+            s2: 0.0,
+            v_lo: f64::INFINITY,
+            v_hi: f64::NEG_INFINITY,
+            updates: 0,
+        }
+    }
 }
 
 impl Class {
-    fn empty() -> Self {
-        Class {
-            v_lo: f64::INFINITY,
-            v_hi: f64::NEG_INFINITY,
-            ..Class::default()
+    fn n(&self) -> f64 {
+        self.n as f64
+    }
+
+    /// Re-adds the bins' sums; after as many updates as members (plus a
+    /// constant) resets the speed bounds to the members' extremes.
+    fn total(&mut self) {
+        let (mut n, mut s1, mut s2) = (0, 0.0, 0.0);
+        for b in &self.bins {
+            n += b.members.len();
+            s1 += b.s1;
+            s2 += b.s2;
+        }
+        (self.n, self.s1, self.s2) = (n, s1, s2);
+        self.updates += 1;
+        if n == 0 || self.updates > n + SUM_SLACK {
+            let speeds = self.bins.iter().flat_map(|b| b.members.iter().map(|m| m.v));
+            (self.v_lo, self.v_hi) = speeds
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                    (l.min(v), h.max(v))
+                });
+            self.updates = 0;
         }
     }
 
-    fn n(&self) -> f64 {
-        self.members.len() as f64
+    /// A member drawn ∝ r (`power` 1), ∝ r² (`power` 2) or uniformly
+    /// (`power` 0): a bin ∝ its Σ r, Σ r² or count, then a uniform member of
+    /// it accepted with probability (r / r⁺)^power.
+    fn draw(&self, power: i32, rng: &mut impl rand::Rng) -> Member {
+        let weight = |b: &RadiusBin| match power {
+            0 => b.n(),
+            1 => b.s1,
+            _ => b.s2,
+        };
+        let total = match power {
+            0 => self.n(),
+            1 => self.s1,
+            _ => self.s2,
+        };
+        let target = rng.random::<f64>() * total;
+        let (mut acc, mut pick) = (0.0, None);
+        for (k, b) in self.bins.iter().enumerate() {
+            if b.members.is_empty() {
+                continue;
+            }
+            acc += weight(b);
+            pick = Some(k);
+            if target < acc {
+                break;
+            }
+        }
+        let bin = &self.bins[pick.expect("a member to draw")];
+        let bound = bin.r_max.powi(power);
+        loop {
+            let m = bin.members[rng.random_range(0..bin.members.len())];
+            if power == 0 || rng.random::<f64>() * bound < m.r.powi(power) {
+                return m;
+            }
+        }
     }
 }
 
@@ -86,20 +193,21 @@ pub(crate) struct SpeedClasses {
     table: Vec<f64>,
     /// Row sums of `table`.
     rows: Vec<f64>,
-    /// Per slot: speed, class (relative to `first`) and position in the
-    /// class; `u32::MAX` class for an empty slot.
-    v: Vec<f64>,
+    /// Per slot: class (relative to `first`, `u32::MAX` for an empty
+    /// slot), radius bin (position in the class) and position in the bin.
     class: Vec<u32>,
+    bin: Vec<u32>,
     pos: Vec<u32>,
     /// Classes changed since the last refresh of the table.
     dirty: Vec<u32>,
     refreshes: u64,
 }
 
-/// A proposal: the two slots (`None` only when no pair can approach); the total
-/// majorant weight Σ D_ab P_ab (rate × V/π); and D of the pair's classes.
+/// A proposal: the two members (`None` only when no pair can approach); the
+/// total majorant weight Σ D_ab P_ab (rate × V/π); and D of the pair's
+/// classes.
 pub(crate) struct Proposal {
-    pub pair: Option<(usize, usize)>,
+    pub pair: Option<((usize, f64), (usize, f64))>,
     pub total: f64,
     pub bound: f64,
 }
@@ -108,25 +216,32 @@ fn class_index(v: f64) -> i64 {
     (v.ln() / CLASS_WIDTH).floor() as i64
 }
 
+fn radius_index(r: f64) -> i32 {
+    (r.log2() / RADIUS_BIN_WIDTH).floor() as i32
+}
+
 impl SpeedClasses {
     /// Room for `slots` slots, all empty.
     pub fn new(slots: usize) -> Self {
         SpeedClasses {
-            v: vec![0.0; slots],
             class: vec![u32::MAX; slots],
+            bin: vec![0; slots],
             pos: vec![0; slots],
             ..SpeedClasses::default()
         }
     }
 
-    /// Cached fall speed of slot `i`.
-    pub fn v(&self, i: usize) -> f64 {
-        self.v[i]
+    /// The speed of every live cluster.
+    pub fn speeds(&self) -> impl Iterator<Item = f64> + '_ {
+        self.classes
+            .iter()
+            .flat_map(|c| c.bins.iter().flat_map(|b| b.members.iter().map(|m| m.v)))
     }
 
     /// Puts slot `i` with radius `r` and speed `v` into its class.
     pub fn insert(&mut self, i: usize, r: f64, v: f64) {
         assert!(v > 0.0 && v.is_finite(), "fall speed {v} of slot {i}");
+        assert!(r > 0.0 && r.is_finite(), "enclosing radius {r} of slot {i}");
         assert_eq!(self.class[i], u32::MAX, "slot {i} is already in a class");
         let k = class_index(v);
         if self.classes.is_empty() {
@@ -135,68 +250,86 @@ impl SpeedClasses {
         if k < self.first {
             let extra = (self.first - k) as usize;
             self.classes
-                .splice(0..0, (0..extra).map(|_| Class::empty()));
+                .splice(0..0, (0..extra).map(|_| Class::default()));
             self.first = k;
             for c in self.class.iter_mut().filter(|c| **c != u32::MAX) {
                 *c += extra as u32;
-            }
-            for d in &mut self.dirty {
-                *d += extra as u32;
             }
             self.resize_table();
         }
         let c = (k - self.first) as usize;
         if c >= self.classes.len() {
-            self.classes.resize_with(c + 1, Class::empty);
+            self.classes.resize_with(c + 1, Class::default);
             self.resize_table();
         }
         let class = &mut self.classes[c];
-        self.v[i] = v;
+        let index = radius_index(r);
+        let b = match class.bins.binary_search_by_key(&index, |b| b.index) {
+            Ok(b) => b,
+            Err(b) => {
+                class.bins.insert(
+                    b,
+                    RadiusBin {
+                        index,
+                        ..RadiusBin::default()
+                    },
+                );
+                // the bins above moved up by one
+                for bin in &class.bins[b + 1..] {
+                    for m in &bin.members {
+                        self.bin[m.slot as usize] += 1;
+                    }
+                }
+                b
+            }
+        };
+        let bin = &mut class.bins[b];
         self.class[i] = c as u32;
-        self.pos[i] = class.members.len() as u32;
-        class.members.push(i as u32);
-        class.r.push(r);
-        class.r2.push(r * r);
+        self.bin[i] = b as u32;
+        self.pos[i] = bin.members.len() as u32;
+        bin.members.push(Member {
+            slot: i as u32,
+            r,
+            v,
+        });
+        bin.s1 += r;
+        bin.s2 += r * r;
+        bin.r_max = bin.r_max.max(r);
+        bin.updates += 1;
         class.v_lo = class.v_lo.min(v);
         class.v_hi = class.v_hi.max(v);
-        self.touch(c);
+        self.touch(c, b);
     }
 
     /// Takes slot `i` out of its class.
     pub fn remove(&mut self, i: usize) {
-        let c = self.class[i] as usize;
         assert_ne!(self.class[i], u32::MAX, "slot {i} is in no class");
-        let p = self.pos[i] as usize;
-        let class = &mut self.classes[c];
-        class.members.swap_remove(p);
-        class.r.swap_remove(p);
-        class.r2.swap_remove(p);
-        if let Some(&moved) = class.members.get(p) {
-            self.pos[moved as usize] = p as u32;
+        let (c, b, p) = (
+            self.class[i] as usize,
+            self.bin[i] as usize,
+            self.pos[i] as usize,
+        );
+        let bin = &mut self.classes[c].bins[b];
+        let m = bin.members.swap_remove(p);
+        if let Some(moved) = bin.members.get(p) {
+            self.pos[moved.slot as usize] = p as u32;
         }
-        if class.members.is_empty() {
-            *class = Class::empty();
-        }
+        bin.s1 -= m.r;
+        bin.s2 -= m.r * m.r;
+        bin.updates += 1;
         self.class[i] = u32::MAX;
-        self.touch(c);
+        self.touch(c, b);
     }
 
-    fn touch(&mut self, c: usize) {
+    /// Recomputes what drifted too far, re-adds the class's sums and marks
+    /// it for the table.
+    fn touch(&mut self, c: usize, b: usize) {
         let class = &mut self.classes[c];
-        class.updates += 1;
-        if class.updates > class.members.len() + TREE_SLACK {
-            class.r.rebuild();
-            class.r2.rebuild();
-            class.updates = 0;
-            let speeds = class.members.iter().map(|&m| self.v[m as usize]);
-            let (lo, hi) = speeds.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-                (l.min(v), h.max(v))
-            });
-            class.v_lo = lo;
-            class.v_hi = hi;
+        let bin = &mut class.bins[b];
+        if bin.members.is_empty() || bin.updates > bin.members.len() + SUM_SLACK {
+            bin.recompute();
         }
-        class.s1 = class.r.total();
-        class.s2 = class.r2.total();
+        class.total();
         if !self.dirty.contains(&(c as u32)) {
             self.dirty.push(c as u32);
         }
@@ -214,13 +347,13 @@ impl SpeedClasses {
     fn weight(&self, a: usize, b: usize) -> f64 {
         let (ca, cb) = (&self.classes[a], &self.classes[b]);
         if a == b {
-            if ca.members.len() < 2 {
+            if ca.n < 2 {
                 return 0.0;
             }
             let p = (ca.n() - 1.0) * ca.s2 + (ca.s1 * ca.s1 - ca.s2).max(0.0);
             (ca.v_hi - ca.v_lo) * p
         } else {
-            if ca.members.is_empty() || cb.members.is_empty() {
+            if ca.n == 0 || cb.n == 0 {
                 return 0.0;
             }
             let p = cb.n() * ca.s2 + 2.0 * ca.s1 * cb.s1 + ca.n() * cb.s2;
@@ -285,61 +418,49 @@ impl SpeedClasses {
         let row = &self.table[a * k..(a + 1) * k];
         let b = pick(row, rng.random::<f64>() * self.rows[a]);
         let (ca, cb) = (&self.classes[a], &self.classes[b]);
-        let bound = if a == b {
-            ca.v_hi - ca.v_lo
-        } else {
-            cb.v_hi - ca.v_lo
-        };
-        let pair = if a != b {
+        let (p, q, bound) = if a != b {
             let t1 = cb.n() * ca.s2;
             let t2 = 2.0 * ca.s1 * cb.s1;
             let t3 = ca.n() * cb.s2;
             let u = rng.random::<f64>() * (t1 + t2 + t3);
             let (p, q) = if u < t1 {
-                (by(&ca.r2, ca.s2, rng), uniform(cb, rng))
+                (ca.draw(2, rng), cb.draw(0, rng))
             } else if u < t1 + t2 {
-                (by(&ca.r, ca.s1, rng), by(&cb.r, cb.s1, rng))
+                (ca.draw(1, rng), cb.draw(1, rng))
             } else {
-                (uniform(ca, rng), by(&cb.r2, cb.s2, rng))
+                (ca.draw(0, rng), cb.draw(2, rng))
             };
-            (ca.members[p], cb.members[q])
+            (p, q, cb.v_hi - ca.v_lo)
         } else {
             let ta = (ca.n() - 1.0) * ca.s2;
             let tb = (ca.s1 * ca.s1 - ca.s2).max(0.0);
             let u = rng.random::<f64>() * (ta + tb);
-            let n = ca.members.len();
             let (p, q) = if u < ta {
-                // i ∝ r², j uniform among the other n − 1
-                let p = by(&ca.r2, ca.s2, rng);
-                let q = rng.random_range(0..n - 1);
-                (p, if q >= p { q + 1 } else { q })
+                // i ∝ r², j uniform among the other n − 1 (redrawn)
+                let p = ca.draw(2, rng);
+                loop {
+                    let q = ca.draw(0, rng);
+                    if q.slot != p.slot {
+                        break (p, q);
+                    }
+                }
             } else {
                 // i, j ∝ r each, redrawn until distinct: ∝ r_i r_j, i ≠ j
                 loop {
-                    let (p, q) = (by(&ca.r, ca.s1, rng), by(&ca.r, ca.s1, rng));
-                    if p != q {
+                    let (p, q) = (ca.draw(1, rng), ca.draw(1, rng));
+                    if p.slot != q.slot {
                         break (p, q);
                     }
                 }
             };
-            (ca.members[p], ca.members[q])
+            (p, q, ca.v_hi - ca.v_lo)
         };
         Proposal {
-            pair: Some((pair.0 as usize, pair.1 as usize)),
+            pair: Some(((p.slot as usize, p.v), (q.slot as usize, q.v))),
             total,
             bound,
         }
     }
-}
-
-/// A uniformly random member position of `c`.
-fn uniform(c: &Class, rng: &mut impl rand::Rng) -> usize {
-    rng.random_range(0..c.members.len())
-}
-
-/// A member position of the tree `f` drawn ∝ its weights (Σ = `total`).
-fn by(f: &Fenwick, total: f64, rng: &mut impl rand::Rng) -> usize {
-    f.sample(rng.random::<f64>() * total)
 }
 
 /// The index whose cumulative interval of `w` contains `target`; the last

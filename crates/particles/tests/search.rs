@@ -1,12 +1,14 @@
 //! The grid search for the first contact returns exactly what the
 //! exhaustive all-pairs search returns, for clusters of a few to a few
-//! hundred rods, and tests far fewer pairs on large clusters.
+//! hundred rods, and tests far fewer pairs on large clusters; a trial that
+//! searches only the rods of the blocks near the other cluster joins exactly
+//! as a trial that places every rod and searches all pairs.
 
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use smolsed_particles::{
-    Cluster, Monomer, Rotation, Simulation, Vec3, Workspace, first_contact,
-    first_contact_exhaustive,
+    BLOCK_RODS, Cluster, Monomer, Rod, Rotation, Simulation, Vec3, Workspace, first_contact,
+    first_contact_exhaustive, trial_in,
 };
 
 /// Clusters of a 4000-rod system aggregated to s ≈ 150.
@@ -87,4 +89,73 @@ fn degenerate_projections_are_searched_exactly() {
             first_contact_exhaustive(&a, &b)
         );
     }
+}
+
+/// The reference trial: the draws of [`trial_in`] in its order (two
+/// rotations, the offset's radius and angle), every rod placed, the
+/// exhaustive search; the joined rods and the touching pair.
+fn full_trial(
+    a: &Cluster,
+    b: &Cluster,
+    rng: &mut Xoshiro256PlusPlus,
+) -> Option<(Vec<Rod>, (usize, usize))> {
+    let ra = Rotation::random(rng);
+    let rb = Rotation::random(rng);
+    let radius = a.r_enc + b.r_enc;
+    let (rho, phi) = (
+        radius * rng.random::<f64>().sqrt(),
+        std::f64::consts::TAU * rng.random::<f64>(),
+    );
+    let pa = a.placed(&ra, Vec3::default());
+    let pb = b.placed(
+        &rb,
+        Vec3([rho * phi.cos(), rho * phi.sin(), 2.0 * radius + 1.0]),
+    );
+    let (gap, i, j) = first_contact_exhaustive(&pa, &pb)?;
+    let mut rods = pa.clone();
+    rods.extend(pb.iter().map(|r| Rod {
+        a: r.a.plus(Vec3([0.0, 0.0, -gap])),
+        b: r.b.plus(Vec3([0.0, 0.0, -gap])),
+    }));
+    Some((rods, (i, pa.len() + j)))
+}
+
+#[test]
+fn culled_trials_join_as_the_full_search_does() {
+    let clusters = clusters();
+    let large: Vec<&Cluster> = clusters
+        .iter()
+        .filter(|c| c.rods.len() > 4 * BLOCK_RODS)
+        .collect();
+    assert!(large.len() >= 5, "{} large clusters", large.len());
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(12);
+    let mut ws = Workspace::default();
+    let (mut hits, mut all_rods) = (0, 0u64);
+    for k in 0..4000 {
+        let a = large[rng.random_range(0..large.len())];
+        let b = if k % 2 == 0 {
+            &clusters[rng.random_range(0..clusters.len())]
+        } else {
+            large[rng.random_range(0..large.len())]
+        };
+        let (a, b) = if k % 4 == 1 { (b, a) } else { (a, b) };
+        let mut twin = rng.clone();
+        let got = trial_in(a, b, &mut rng, &mut ws);
+        let want = full_trial(a, b, &mut twin);
+        assert_eq!(
+            got.map(|c| (c.rods, c.touching)),
+            want,
+            "sizes {} and {}",
+            a.rods.len(),
+            b.rods.len()
+        );
+        hits += usize::from(want.is_some());
+        all_rods += (a.rods.len() + b.rods.len()) as u64;
+    }
+    assert!(hits > 300, "{hits} hits");
+    assert!(
+        ws.placed * 4 < all_rods * 3,
+        "trials placed {} rods of {all_rods}",
+        ws.placed
+    );
 }

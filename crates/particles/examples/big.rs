@@ -1,0 +1,93 @@
+//! One large run of the particle engine, timed: `monomers` rods (half of
+//! length 1, half of length 2) at number density 1, aggregated until
+//! s = M2/M1 reaches each of the given s-values (s in rod-length units, as
+//! for the `particles` command with rods). Prints, at every s-value and at
+//! the end, the wall time, collisions per second, the acceptance of the
+//! close-approach sampler (approaches / proposals), the rods placed per
+//! approach, and the peak resident memory (VmHWM of /proc/self/status).
+//!
+//! ```text
+//! cargo run --release -p smolsed-particles --example big -- \
+//!     --monomers 4000000 --alpha 0.6 --s-values 20,50,150,400,1600,6400
+//! ```
+
+use rand::SeedableRng;
+use smolsed_particles::{Monomer, Simulation};
+use std::time::Instant;
+
+struct Args {
+    monomers: usize,
+    alpha: f64,
+    s_values: Vec<f64>,
+    seed: u64,
+}
+
+fn parse() -> Args {
+    let mut args = Args {
+        monomers: 1_000_000,
+        alpha: 0.6,
+        s_values: vec![20.0, 50.0, 150.0, 400.0, 1600.0],
+        seed: 1,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let value = it.next().unwrap_or_else(|| panic!("{flag} needs a value"));
+        match flag.as_str() {
+            "--monomers" => args.monomers = value.parse().expect("--monomers: an integer"),
+            "--alpha" => args.alpha = value.parse().expect("--alpha: a number"),
+            "--seed" => args.seed = value.parse().expect("--seed: an integer"),
+            "--s-values" => {
+                args.s_values = value
+                    .split(',')
+                    .map(|v| v.parse().expect("--s-values: numbers"))
+                    .collect()
+            }
+            _ => panic!("unknown flag {flag} (--monomers, --alpha, --s-values, --seed)"),
+        }
+    }
+    args
+}
+
+/// Peak resident memory in MiB, from /proc/self/status (Linux).
+fn peak_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
+
+fn main() {
+    let args = parse();
+    let started = Instant::now();
+    let rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(args.seed);
+    let mut sim = Simulation::new(Monomer::Rods, args.monomers, args.alpha, 1.0, rng);
+    sim.check_motion().expect("a mixture of speeds");
+    let setup = started.elapsed().as_secs_f64();
+    println!(
+        "{} rods, alpha = {}, seed {}: set up in {setup:.2} s",
+        args.monomers, args.alpha, args.seed
+    );
+    println!(
+        "s_target,s,t,clusters,largest_mass,wall_s,collisions,collisions_per_s,acceptance,hit_fraction,rods_placed_per_approach,peak_mib"
+    );
+    for &target in &args.s_values {
+        while sim.s() < target {
+            sim.step();
+        }
+        let wall = started.elapsed().as_secs_f64();
+        let c = sim.counters();
+        let largest = sim.live().map(|c| c.mass).fold(0.0, f64::max);
+        println!(
+            "{target},{:.2},{:.6},{},{largest},{wall:.2},{},{:.0},{:.4},{:.4},{:.1},{:.0}",
+            sim.s(),
+            sim.t(),
+            sim.clusters(),
+            c.collisions,
+            c.collisions as f64 / wall,
+            c.approaches as f64 / c.proposals as f64,
+            c.collisions as f64 / c.approaches as f64,
+            c.rods_placed as f64 / c.approaches as f64,
+            peak_mib().unwrap_or(f64::NAN)
+        );
+    }
+}
