@@ -64,6 +64,38 @@ impl Block {
     }
 }
 
+/// The largest |p − centre|² over the rod ends p: the exact maximum, with
+/// the rods of a block scanned only if its sphere can reach beyond the
+/// largest found so far (every block when there are none).
+fn farthest_end2(rods: &[Rod], blocks: &[Block], centre: Vec3) -> f64 {
+    let scan = |rods: &[Rod]| {
+        rods.iter()
+            .flat_map(|r| [r.a, r.b])
+            .map(|p| p.minus(centre).norm2())
+            .fold(0.0, f64::max)
+    };
+    if blocks.is_empty() {
+        return scan(rods);
+    }
+    // every point of a block is at least |c − centre| − radius away
+    let reach = |b: &Block| b.centre.minus(centre).norm2().sqrt();
+    let mut best = blocks
+        .iter()
+        .map(|b| (reach(b) - b.radius).max(0.0))
+        .fold(0.0, f64::max);
+    best = best * best * (1.0 - 1e-9);
+    let mut start = 0;
+    for b in blocks {
+        let end = b.end as usize;
+        let upper = (reach(b) + b.radius) * (1.0 + 1e-9) + 1e-9;
+        if upper * upper > best {
+            best = best.max(scan(&rods[start..end]));
+        }
+        start = end;
+    }
+    best
+}
+
 /// Orders `rods` into spatially compact runs of at most [`BLOCK_RODS`] by
 /// recursive median splits of the rod centres along the widest axis, and
 /// returns the blocks (`offset` added to their ends).
@@ -108,6 +140,9 @@ pub struct Cluster {
     pub r_enc: f64,
     /// Blocks of consecutive rods (empty for at most [`BLOCK_RODS`] rods).
     blocks: Vec<Block>,
+    /// Total rod length, the weight of the centre of mass and R_g (equal to
+    /// `mass` up to rounding for rods, three times it for rosettes).
+    length: f64,
 }
 
 impl Cluster {
@@ -170,6 +205,7 @@ impl Cluster {
             rg: rg2.sqrt(),
             r_enc,
             blocks: Vec::new(),
+            length: mass,
         }
     }
 
@@ -185,13 +221,48 @@ impl Cluster {
     }
 
     /// A joined cluster from a [`crate::Contact`], with the exact `mass` of
-    /// its monomers; the parents' blocks are kept (see
-    /// [`Cluster::new`] for when they are rebuilt).
+    /// its monomers. The centre of mass and R_g follow from the parents'
+    /// (weighted by rod length, the parallel-axis theorem:
+    /// L R_g² = Σ_k L_k (R_g,k² + |c_k − c|²)), r_enc from the rod ends of
+    /// the blocks that can hold the farthest one; the parents' blocks are
+    /// kept (see [`Cluster::new`] for when they are rebuilt). The same
+    /// cluster as [`Cluster::with_mass`] of the contact's rods, up to the
+    /// rounding of the sums.
     pub fn from_contact(contact: crate::Contact, mass: f64) -> Self {
-        Cluster {
+        let [pa, pb] = contact.parents;
+        let length = pa.length + pb.length;
+        let com = pa
+            .com
+            .scale(pa.length)
+            .plus(pb.com.scale(pb.length))
+            .scale(1.0 / length);
+        let rg2 = (pa.length * (pa.rg * pa.rg + pa.com.minus(com).norm2())
+            + pb.length * (pb.rg * pb.rg + pb.com.minus(com).norm2()))
+            / length;
+        let far2 = farthest_end2(&contact.rods, &contact.blocks, com);
+        let mut c = Cluster {
+            rods: contact.rods,
             mass,
-            ..Self::with_blocks(contact.rods, contact.blocks)
+            com,
+            rg: rg2.sqrt(),
+            r_enc: far2.sqrt(),
+            blocks: Vec::new(),
+            length,
+        };
+        let n = c.rods.len();
+        if n > BLOCK_RODS {
+            c.blocks = contact.blocks;
+            if c.blocks.len() > 2 * n.div_ceil(BLOCK_RODS) + 2 {
+                c.blocks.clear();
+                build_blocks(&mut c.rods, 0, &mut c.blocks);
+            }
         }
+        c
+    }
+
+    /// Total rod length.
+    pub(crate) fn length(&self) -> f64 {
+        self.length
     }
 
     /// One rod of length `length` through the origin along the direction
@@ -282,6 +353,12 @@ mod tests {
                 }
                 assert_eq!(start, n);
                 assert!(c.blocks().len() <= 2 * n.div_ceil(BLOCK_RODS) + 2);
+                // the parallel-axis R_g and the block-bounded r_enc are those
+                // of the rods
+                let direct = Cluster::new(c.rods.clone());
+                assert!((c.rg - direct.rg).abs() <= 1e-12 * direct.rg);
+                assert!((c.r_enc - direct.r_enc).abs() <= 1e-12 * direct.r_enc);
+                assert!(c.com.minus(direct.com).norm2().sqrt() <= 1e-12 * direct.r_enc);
                 checked += 1;
             }
         }

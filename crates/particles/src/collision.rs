@@ -30,6 +30,16 @@ pub struct Contact {
     pub touching: (usize, usize),
     /// The parents' blocks in the common frame, ends indexing `rods`.
     pub(crate) blocks: Vec<Block>,
+    /// The parents' rod lengths, centres of mass (common frame) and R_g.
+    pub(crate) parents: [Parent; 2],
+}
+
+/// A parent of a join, in the common frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Parent {
+    pub length: f64,
+    pub com: Vec3,
+    pub rg: f64,
 }
 
 /// The first contact of a falling rod set on a fixed one: the vertical gap
@@ -388,7 +398,24 @@ pub fn trial_in(
         };
         let (sa, sb) = (shadow(&da), shadow(&db));
         let found = if sa.meets(&sb) {
-            let window = sa.intersection(&sb);
+            // a crossing lies in both shadows, and in the discs holding its
+            // rods, which therefore meet the first window: the shadows of
+            // those discs alone give a second, tighter one
+            let first = sa.intersection(&sb);
+            let near = |d: &[Disc]| {
+                d.iter()
+                    .filter(|d| d.bounds().meets(&first))
+                    .fold(Box2::EMPTY, |mut acc, d| {
+                        let x = d.bounds();
+                        for k in 0..2 {
+                            acc.lo[k] = acc.lo[k].min(x.lo[k]);
+                            acc.hi[k] = acc.hi[k].max(x.hi[k]);
+                        }
+                        acc
+                    })
+            };
+            let (na, nb) = (near(&da), near(&db));
+            let window = na.intersection(&nb);
             let (mut ia, mut ib) = (
                 std::mem::take(&mut ws.index_a),
                 std::mem::take(&mut ws.index_b),
@@ -414,32 +441,49 @@ pub fn trial_in(
         first_contact(&rods_a, &rods_b, ws)
     };
     let contact = found.map(|(gap, i, j)| {
-        if culled {
-            a.place_into(&ra, at_a, &mut rods_a);
-            b.place_into(&rb, at_b, &mut rods_b);
-            ws.placed += (rods_a.len() + rods_b.len()) as u64;
-        }
         let drop = Vec3([0.0, 0.0, -gap]);
-        let mut rods = Vec::with_capacity(rods_a.len() + rods_b.len());
-        rods.extend_from_slice(&rods_a);
-        rods.extend(rods_b.iter().map(|r| Rod {
-            a: r.a.plus(drop),
-            b: r.b.plus(drop),
-        }));
+        let mut rods = Vec::with_capacity(a.rods.len() + b.rods.len());
+        if culled {
+            place_append(a, &ra, at_a, Vec3::default(), &mut rods);
+            place_append(b, &rb, at_b, drop, &mut rods);
+            ws.placed += rods.len() as u64;
+        } else {
+            rods.extend_from_slice(&rods_a);
+            rods.extend(rods_b.iter().map(|r| Rod {
+                a: r.a.plus(drop),
+                b: r.b.plus(drop),
+            }));
+        }
         let mut blocks = Vec::new();
         if rods.len() > crate::cluster::BLOCK_RODS {
             joined_blocks(a, &ra, at_a, 0, &mut blocks);
             joined_blocks(b, &rb, at_b.plus(drop), a.rods.len(), &mut blocks);
         }
+        let parent = |c: &Cluster, at: Vec3| Parent {
+            length: c.length(),
+            com: at,
+            rg: c.rg,
+        };
         Contact {
             rods,
-            touching: (i, rods_a.len() + j),
+            touching: (i, a.rods.len() + j),
             blocks,
+            parents: [parent(a, at_a), parent(b, at_b.plus(drop))],
         }
     });
     ws.rods_a = rods_a;
     ws.rods_b = rods_b;
     contact
+}
+
+/// The rods of `c` rotated by `rotation` about the centre of mass, moved to
+/// `at` and then by `shift`, appended to `out`.
+fn place_append(c: &Cluster, rotation: &Rotation, at: Vec3, shift: Vec3, out: &mut Vec<Rod>) {
+    let place = |p: Vec3| rotation.apply(p.minus(c.com)).plus(at).plus(shift);
+    out.extend(c.rods.iter().map(|r| Rod {
+        a: place(r.a),
+        b: place(r.b),
+    }));
 }
 
 /// The blocks of `c` (one block around the whole of a cluster without
