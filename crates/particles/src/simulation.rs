@@ -92,8 +92,8 @@ impl std::fmt::Display for ParticleError {
 impl std::error::Error for ParticleError {}
 
 /// One system of clusters in a volume V = N0/n0. Serialises whole — the
-/// random stream and the trees' rounding history included — so that a
-/// restored system continues bit for bit.
+/// random stream and the speed classes' running sums with their rounding
+/// included — so that a restored system continues bit for bit.
 #[derive(serde::Serialize, serde::Deserialize)]
 pub struct Simulation {
     alpha: f64,
@@ -150,26 +150,32 @@ impl Simulation {
         rng: Xoshiro256PlusPlus,
     ) -> Self {
         let n = clusters.len();
-        let mut s = Simulation {
+        let (mass, mass2) = clusters
+            .iter()
+            .fold((0.0, 0.0), |(m, m2), c| (m + c.mass, m2 + c.mass * c.mass));
+        // in place: the clusters' buffer becomes the slots'
+        let slots: Vec<Option<Cluster>> = clusters.into_iter().map(Some).collect();
+        let mut classes = SpeedClasses::new(n);
+        for (i, c) in slots.iter().enumerate() {
+            let c = c.as_ref().unwrap();
+            classes.insert(i, c.r_enc, c.fall_speed(alpha));
+        }
+        Simulation {
             alpha,
             volume,
-            slots: Vec::with_capacity(n),
+            slots,
             alive: (0..n as u32).collect(),
             position: (0..n as u32).collect(),
-            classes: SpeedClasses::new(n),
+            classes,
             t: 0.0,
-            mass: clusters.iter().map(|c| c.mass).sum(),
-            mass2: clusters.iter().map(|c| c.mass * c.mass).sum(),
+            mass,
+            mass2,
             rng,
             counters: Counters::default(),
-            records: Vec::new(),
+            // at most n − 1 joins: no reallocation, pages touched as used
+            records: Vec::with_capacity(n.saturating_sub(1)),
             workspace: Workspace::default(),
-        };
-        for (i, c) in clusters.into_iter().enumerate() {
-            s.slots.push(None);
-            s.put(i, c);
         }
-        s
     }
 
     fn put(&mut self, i: usize, c: Cluster) {
