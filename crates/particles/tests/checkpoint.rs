@@ -73,3 +73,28 @@ fn a_chain_of_restores_continues_bit_for_bit() {
     run_to(&mut sim, 19_000);
     assert_same(&sim, &straight);
 }
+
+/// The work counters of a fixed run, pinned so that a change of the
+/// engine's behaviour shows in review; and the sampler's acceptance, which
+/// the speed classes keep above 80% (the factorised majorant of before
+/// accepted about 10%).
+#[test]
+fn work_counters_of_a_fixed_run() {
+    let rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(5);
+    let mut sim = Simulation::new(Monomer::Rods, 20_000, 0.6, 1.0, rng);
+    run_to(&mut sim, 19_000);
+    let c = sim.counters();
+    eprintln!("{c:?}");
+    let acceptance = c.approaches as f64 / c.proposals as f64;
+    assert!(acceptance > 0.8, "acceptance {acceptance}");
+    assert_eq!(
+        (
+            c.proposals,
+            c.approaches,
+            c.collisions,
+            c.segment_tests,
+            c.rods_placed
+        ),
+        (132_434, 118_246, 19_000, 269_044, 9_686_803)
+    );
+}
