@@ -150,6 +150,7 @@ impl Simulation {
         rng: Xoshiro256PlusPlus,
     ) -> Self {
         let n = clusters.len();
+        assert!(n < u32::MAX as usize, "{n} clusters: slots are 32-bit");
         let (mass, mass2) = clusters
             .iter()
             .fold((0.0, 0.0), |(m, m2), c| (m + c.mass, m2 + c.mass * c.mass));

@@ -10,10 +10,11 @@
 //! factorises exactly:
 //!
 //! Σ_{i∈a, j∈b} (r_i + r_j)² = n_b S2_a + 2 S1_a S1_b + n_a S2_b (a < b),
-//! Σ_{i<j∈a} (r_i + r_j)² ≤ (n_a − 1) S2_a + (S1_a² − S2_a) (a = b),
+//! Σ_{i<j∈a} (r_i + r_j)² = (n_a − 1) S2_a + (S1_a² − S2_a) (a = b),
 //!
-//! with n the count, S1 = Σ r and S2 = Σ r² of a class (the same-class bound
-//! counts the diagonal i = j of the cross term, whose draws are redrawn).
+//! with n the count, S1 = Σ r and S2 = Σ r² of a class (in the same class,
+//! the draws of the cross term that pick one member twice are redrawn, and
+//! the uniform partner of the first term is redrawn until it differs).
 //! A class pair is drawn ∝ D_ab P_ab from a small table, one of the three
 //! terms ∝ its weight, and the members by r², by r or uniformly, so a pair is
 //! proposed at rate M_ij exactly; it is accepted with probability
