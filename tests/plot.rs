@@ -39,8 +39,17 @@ fn run_and_scan_directories_get_their_figures() {
     ]);
     ok(&["run", "--out", "ode"]);
     ok(&["mc", "--particles", "50000", "--out", "mc"]);
-    // the default d_f window does not fit so small a run: plot says so
-    let o = smolsed(p, &["plot", "pa"]);
+    // the default d_f window does not fit a run this small: plot says so
+    ok(&[
+        "particles",
+        "--monomers",
+        "3000",
+        "--s-values",
+        "10,20,30",
+        "--out",
+        "tiny",
+    ]);
+    let o = smolsed(p, &["plot", "tiny"]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("run smolsed analyze"));
     ok(&["analyze", "pa", "--df-window", "5:300"]);
     ok(&["plot", "pa", "--with", "ode", "mc"]);

@@ -440,6 +440,7 @@ fn metadata(
         total.approaches += c.approaches;
         total.collisions += c.collisions;
         total.segment_tests += c.segment_tests;
+        total.rods_placed += c.rods_placed;
     }
     ParticleMeta {
         parameters: ParticleParameters {
@@ -466,6 +467,8 @@ fn metadata(
             collisions: total.collisions,
             hit_fraction: total.collisions as f64 / total.approaches.max(1) as f64,
             segment_tests: total.segment_tests,
+            rods_placed: total.rods_placed,
+            acceptance_ratio: total.approaches as f64 / total.proposals.max(1) as f64,
             wall_seconds_this_session: wall,
         },
         outputs,

@@ -285,6 +285,12 @@ pub struct ParticleCounters {
     pub hit_fraction: f64,
     /// Rod-pair crossings tested.
     pub segment_tests: u64,
+    /// Rods rotated and moved into place by the trials.
+    #[serde(default)]
+    pub rods_placed: u64,
+    /// close_approaches / proposals: the acceptance of the majorant.
+    #[serde(default, deserialize_with = "super::nan_if_null")]
+    pub acceptance_ratio: f64,
     /// Wall time of this session (a resumed run counts its own).
     #[serde(deserialize_with = "super::nan_if_null")]
     pub wall_seconds_this_session: f64,
