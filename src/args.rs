@@ -14,7 +14,7 @@ pub struct CommonArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub alpha: Option<f64>,
     /// Output when s = M2/M1 reaches s1,s2,...; the run ends at the last [default: 20,50,150,400,1000; particles 20,50,150,400].
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub s_values: Option<Vec<f64>>,
     /// Output directory [default: a new runs/run-NNNN].
     #[arg(long)]
@@ -43,13 +43,13 @@ pub struct KernelArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub n0: Option<f64>,
     /// K: integer masses 1..K get a bin each [default: 16, more above 40 bins per decade so that no cell is narrower than 1].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub exact_below: Option<u64>,
     /// Geometric bins per decade above K [default: 20].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub bins_per_decade: Option<u64>,
     /// Output times t1,t2,...; the run ends at the last.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub times: Option<Vec<f64>>,
 }
 
@@ -80,7 +80,7 @@ pub struct EnsembleArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub runs: Option<i64>,
     /// Random seed; run r uses the seed's xoshiro stream advanced by r jumps [default: 20040821].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub seed: Option<u64>,
 }
 

@@ -170,3 +170,73 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
     ];
     common::assert_refused(tmp.path(), "run", cases);
 }
+
+/// `--force` into a directory that was analysed and plotted leaves only the
+/// new run: the old analysis and figures are removed (and named), a file
+/// smolsed did not write stays, and a later plot draws the new run.
+#[test]
+fn force_leaves_only_the_new_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path();
+    let ok = |args: &[&str]| {
+        let o = smolsed(p, args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        o
+    };
+    ok(&["run", "--s-values", "20,50,150", "--out", "d"]);
+    ok(&["plot", "d"]);
+    assert!(p.join("d/exponents.json").is_file() && p.join("d/figures").is_dir());
+    std::fs::write(p.join("d/notes.txt"), "mine").unwrap();
+    let o = ok(&[
+        "run",
+        "--s-values",
+        "20,50,150,400",
+        "--out",
+        "d",
+        "--force",
+    ]);
+    let err = stderr(&o);
+    assert!(
+        err.contains("--force replaces") && err.contains("exponents.json"),
+        "{err}"
+    );
+    for gone in ["exponents.json", "scaling.csv", "figures"] {
+        assert!(!p.join("d").join(gone).exists(), "{gone} survived --force");
+    }
+    assert_eq!(
+        std::fs::read_to_string(p.join("d/notes.txt")).unwrap(),
+        "mine"
+    );
+    ok(&["plot", "d"]);
+    let e: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(p.join("d/exponents.json")).unwrap())
+            .unwrap();
+    assert_eq!(e["output_times"], 4, "the plot drew the old run");
+}
+
+#[test]
+fn validate_needs_a_case_name() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(tmp.path(), &["validate"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("NAME") || stderr(&o).contains("required"));
+    assert!(!tmp.path().join("validation").exists());
+}
+
+/// Negative numbers reach the real checks instead of clap's "unexpected
+/// argument '-3'".
+#[test]
+fn negative_values_get_the_real_check() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (args, needle) in [
+        (vec!["run", "--times", "-1,2"], "times"),
+        (vec!["run", "--exact-below", "-3"], "exact-below"),
+        (vec!["mc", "--seed", "-1"], "seed"),
+    ] {
+        let o = smolsed(tmp.path(), &args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = stderr(&o);
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

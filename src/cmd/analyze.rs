@@ -17,17 +17,17 @@ pub struct AnalyzeArgs {
 /// The fit windows, `lo:hi` each.
 #[derive(Debug, Clone, Default, Args)]
 pub struct WindowArgs {
-    /// Window of x = m/s for τ, `lo:hi` [default: 3/s:0.01, the paper's x ≤ 10⁻² without the initial masses 1 and 2; 3/s:30/s when s < 3000 leaves less than a decade].
-    #[arg(long)]
+    /// Window of x = m/s for τ, `lo:hi` [default: x from 3/s to 10⁻², the paper's x ≤ 10⁻² without the initial masses 1 and 2; 3/s to 30/s when s < 3000 leaves less than a decade].
+    #[arg(long, allow_hyphen_values = true)]
     pub tau_window: Option<String>,
     /// Window of x for the tail fit φ ~ x^-θ e^-δx [default: 1:5].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub tail_window: Option<String>,
     /// Window of x where the collapse of the output times is measured [default: 0.1:3].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub collapse_window: Option<String>,
     /// Mass window for the fractal dimension from clusters.csv, `lo:hi` [default: 10 to a tenth of the largest mass].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub df_window: Option<String>,
 }
 

@@ -14,6 +14,28 @@ fn command_line() -> Vec<String> {
     std::env::args().collect()
 }
 
+/// Says what `--force` will remove from a taken output directory (the
+/// files of an earlier run, its analysis and figures, a checkpoint).
+fn warn_force(out: Option<&Path>, force: bool) {
+    let Some(dir) = out.filter(|_| force) else {
+        return;
+    };
+    let owned = smolsed_study::run_dir::owned_entries(dir);
+    if owned.is_empty() {
+        return;
+    }
+    let checkpoint = if owned.iter().any(|n| n == "checkpoint") {
+        " (the checkpoint is discarded: --resume would have continued it)"
+    } else {
+        ""
+    };
+    eprintln!(
+        "warning: --force replaces the earlier run in {}: removing {}{checkpoint}",
+        dir.display(),
+        owned.join(", ")
+    );
+}
+
 /// Runs the rate equations and writes the run directory.
 pub fn run(args: RunArgs) -> Result<(), StudyError> {
     let (options, extras) = args.common.with_config(args.options())?;
@@ -23,6 +45,7 @@ pub fn run(args: RunArgs) -> Result<(), StudyError> {
         eprintln!("warning: {w}");
     }
     check_out_dir(out.as_deref(), force)?;
+    warn_force(out.as_deref(), force);
     let bar = spinner();
     let mut last_tick = Instant::now();
     let data = smolsed_study::run_ode(&problem, command_line(), |t, s| {
@@ -88,6 +111,7 @@ pub fn mc(args: McArgs) -> Result<(), StudyError> {
     let problem = McProblem::resolve(&options)?;
     let (out, force) = args.common.out(&extras);
     check_out_dir(out.as_deref(), force)?;
+    warn_force(out.as_deref(), force);
     let bar = spinner();
     let started = Instant::now();
     let progress = |r: usize, p: &smolsed_mc::Process| {
@@ -190,11 +214,12 @@ pub fn particles(args: ParticlesArgs) -> Result<(), StudyError> {
             }
             Start::Resume(dir.clone())
         }
-        None => Start::Fresh {
-            plan: ParticleProblem::resolve(&options)?,
-            out,
-            force,
-        },
+        None => {
+            let plan = ParticleProblem::resolve(&options)?;
+            check_out_dir(out.as_deref(), force)?;
+            warn_force(out.as_deref(), force);
+            Start::Fresh { plan, out, force }
+        }
     };
     let stop = install_stop_handler();
     let bar = spinner();

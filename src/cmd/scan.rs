@@ -36,13 +36,13 @@ pub struct ScanArgs {
     #[arg(long)]
     pub shard: Option<String>,
     /// τ window of every point's analysis, `lo:hi`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub tau_window: Option<String>,
     /// d_f mass window of every point's analysis (particles), `lo:hi`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub df_window: Option<String>,
     /// Output when s = M2/M1 reaches s1,s2,... (every point).
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub s_values: Option<Vec<f64>>,
     /// (ode, mc) Kernel: diffsed, constant, sum or product.
     #[arg(long)]
@@ -54,10 +54,10 @@ pub struct ScanArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub n0: Option<f64>,
     /// (ode, mc) K: integer masses 1..K get a bin each.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub exact_below: Option<u64>,
     /// (ode, mc) Output times t1,t2,...
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub times: Option<Vec<f64>>,
     #[command(flatten)]
     pub solver: SolverArgs,

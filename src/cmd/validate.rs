@@ -10,7 +10,6 @@ use std::path::PathBuf;
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
     /// A case (exact, convergence, ode-vs-mc, df-alpha, tau-alpha, phi-shape, aspect, rods-rosettes, appendix) or all.
-    #[arg(default_value = "all")]
     pub name: String,
     /// Reduced sizes (what CI runs, seconds for all cases).
     #[arg(long)]

@@ -280,6 +280,9 @@ fn aspect_figure(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
     let mut aspect = Vec::new();
     for d in std::iter::once(dir).chain(with.iter().map(PathBuf::as_path)) {
         let path = d.join("aspect.csv");
+        if d.join("projections.csv").is_file() && !d.join("exponents.json").is_file() {
+            analyse_first(d)?;
+        }
         if !path.is_file() {
             continue;
         }

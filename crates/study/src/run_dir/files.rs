@@ -31,12 +31,64 @@ pub fn check_out_dir(out: Option<&Path>, force: bool) -> Result<()> {
     Ok(())
 }
 
+/// The files and directories of a run directory that smolsed writes: a run's
+/// own, its analysis, its figures, a scan point's row, a checkpoint.
+pub const OWNED: [&str; 17] = [
+    "run.json",
+    "moments.csv",
+    "distribution.csv",
+    "clusters.csv",
+    "projections.csv",
+    "samples.csv",
+    "images",
+    "checkpoint",
+    "exponents.json",
+    "scaling.csv",
+    "local_slope.csv",
+    "cumulative.csv",
+    "linear_size.csv",
+    "fractal.csv",
+    "aspect.csv",
+    "figures",
+    "point.json",
+];
+
+/// The entries of `dir` that smolsed wrote (and `--force` removes), with
+/// the temporary files of an interrupted write.
+pub fn owned_entries(dir: &Path) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| OWNED.contains(&n.as_str()) || (n.starts_with('.') && n.ends_with(".partial")))
+        .collect();
+    names.sort();
+    names
+}
+
 /// Creates the output directory: `out` if given (checked again by
 /// [`check_out_dir`]), else a new `runs/run-NNNN` that no earlier run used.
+/// With `force`, every entry of `out` that smolsed wrote
+/// ([`owned_entries`]) is removed first, so the directory holds only the
+/// new run and never an older run's analysis or figures; files smolsed did
+/// not write are left alone.
 pub fn prepare_run_dir(out: Option<&Path>, force: bool) -> Result<PathBuf> {
     check_out_dir(out, force)?;
     match out {
         Some(dir) => {
+            if force {
+                for name in owned_entries(dir) {
+                    let p = dir.join(&name);
+                    let removed = if p.is_dir() {
+                        std::fs::remove_dir_all(&p)
+                    } else {
+                        std::fs::remove_file(&p)
+                    };
+                    removed.io(|| format!("cannot remove {}", p.display()))?;
+                }
+            }
             std::fs::create_dir_all(dir).io(|| format!("cannot create {}", dir.display()))?;
             Ok(dir.to_path_buf())
         }

@@ -16,8 +16,8 @@ mod meta;
 mod tables;
 
 pub use files::{
-    check_out_dir, copy_dir, nan_if_null, prepare_run_dir, read_config, read_json, write_atomic,
-    write_json, write_json_ordered,
+    OWNED, check_out_dir, copy_dir, nan_if_null, owned_entries, prepare_run_dir, read_config,
+    read_json, write_atomic, write_json, write_json_ordered,
 };
 pub use meta::*;
 pub use tables::{
