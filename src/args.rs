@@ -107,6 +107,9 @@ pub struct McArgs {
     /// Initial clusters per run [default: 100000].
     #[arg(long, allow_negative_numbers = true)]
     pub particles: Option<i64>,
+    /// Exit 0 when the runs stop before the last output (too few clusters); without it such a run writes what it reached and exits 3.
+    #[arg(long)]
+    pub allow_partial: bool,
 }
 
 /// `smolsed particles`.

@@ -208,6 +208,10 @@ fn main() -> ExitCode {
                     eprintln!("error: {msg}");
                     ExitCode::from(2)
                 }
+                StudyError::Incomplete(_) => {
+                    eprintln!("incomplete: {msg}");
+                    ExitCode::from(3)
+                }
                 StudyError::Numerical(_) | StudyError::Io { .. } => {
                     eprintln!("error: {msg}");
                     ExitCode::from(1)

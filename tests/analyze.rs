@@ -209,3 +209,61 @@ fn cluster_records_give_the_fractal_dimension() {
         assert!(tmp.path().join("p").join(f).is_file(), "{f}");
     }
 }
+
+/// Impossible input data is refused with the file, the data row and the
+/// column named; the ODE never writes a negative count.
+#[test]
+fn impossible_data_is_refused_by_row_and_column() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(tmp.path(), &["run", "--out", "d"]);
+    assert!(o.status.success());
+    let dist = std::fs::read_to_string(tmp.path().join("d/distribution.csv")).unwrap();
+    let counts: Vec<f64> = dist
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        counts.iter().all(|&c| c >= 0.0),
+        "a negative count was written"
+    );
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("d/run.json")).unwrap())
+            .unwrap();
+    assert!(meta["conservation"]["mass_past_top"].as_f64().unwrap() >= 0.0);
+    for (bad, column) in [("NaN", "count"), ("-1e-3", "count")] {
+        let mut lines: Vec<String> = dist.lines().map(String::from).collect();
+        let mut cols: Vec<String> = lines[7].split(',').map(String::from).collect();
+        cols[5] = bad.into();
+        lines[7] = cols.join(",");
+        std::fs::write(tmp.path().join("d/distribution.csv"), lines.join("\n")).unwrap();
+        let o = smolsed(tmp.path(), &["analyze", "d"]);
+        common::assert_one_line_refusal(&o, &format!("row 7, column {column}"), &bad);
+        assert!(String::from_utf8_lossy(&o.stderr).contains("distribution.csv"));
+    }
+    std::fs::write(tmp.path().join("d/distribution.csv"), &dist).unwrap();
+    // an analysis that is not this run's (damaged, or another run's) is
+    // redone before anything is drawn
+    std::fs::write(tmp.path().join("d/exponents.json"), "{}").unwrap();
+    let o = smolsed(tmp.path(), &["plot", "d"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let e = std::fs::read_to_string(tmp.path().join("d/exponents.json")).unwrap();
+    assert!(e.contains("\"tau\""), "{e}");
+    let o = smolsed(
+        tmp.path(),
+        &["run", "--s-values", "20,50,150", "--out", "other"],
+    );
+    assert!(o.status.success());
+    assert!(smolsed(tmp.path(), &["analyze", "other"]).status.success());
+    std::fs::copy(
+        tmp.path().join("other/exponents.json"),
+        tmp.path().join("d/exponents.json"),
+    )
+    .unwrap();
+    assert!(smolsed(tmp.path(), &["plot", "d"]).status.success());
+    let e: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("d/exponents.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(e["output_times"], 5, "plot drew another run's analysis");
+}

@@ -151,25 +151,30 @@ fn mc_bad_input_gets_one_line_exit_2_and_writes_nothing() {
 }
 
 /// Too few particles for the last s-value: the runs stop cleanly below 100
-/// clusters, the outputs reached are written, and run.json says why.
+/// clusters, the outputs reached are written, run.json says why, and the
+/// exit status says the run is incomplete (3) unless `--allow-partial`.
 #[test]
 fn too_few_clusters_stop_cleanly_with_a_message() {
     let tmp = tempfile::tempdir().unwrap();
-    let o = smolsed(
-        tmp.path(),
-        &[
+    let args = |out: &'static str| {
+        vec![
             "mc",
             "--particles",
             "1000",
             "--s-values",
             "20,500",
             "--out",
-            "few",
-        ],
-        None,
+            out,
+        ]
+    };
+    let o = smolsed(tmp.path(), &args("few"), None);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("fell below 100 clusters") && err.contains("incomplete"),
+        "{err}"
     );
-    assert!(o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("fell below 100 clusters"));
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     let meta: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(tmp.path().join("few/run.json")).unwrap())
             .unwrap();
@@ -177,4 +182,9 @@ fn too_few_clusters_stop_cleanly_with_a_message() {
     assert_eq!(meta["outputs"], 1);
     let moments = std::fs::read_to_string(tmp.path().join("few/moments.csv")).unwrap();
     assert_eq!(moments.lines().count(), 2);
+    let mut accepted = args("accepted");
+    accepted.push("--allow-partial");
+    let o = smolsed(tmp.path(), &accepted, None);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("fell below 100 clusters"));
 }

@@ -131,7 +131,7 @@ pub fn mc(args: McArgs) -> Result<(), StudyError> {
     let EngineMeta::Mc(meta) = &data.meta.engine else {
         unreachable!("the Monte Carlo writes an MC run.json")
     };
-    if let Some(m) = &meta.message {
+    if let (Some(m), true) = (&meta.message, args.allow_partial) {
         eprintln!("warning: {m}");
     }
     let dir = data.save(out.as_deref(), force)?;
@@ -158,7 +158,13 @@ pub fn mc(args: McArgs) -> Result<(), StudyError> {
         c.events_per_second
     );
     println!("files written to {}", dir.display());
-    Ok(())
+    match &meta.message {
+        Some(m) if !args.allow_partial => Err(StudyError::Incomplete(format!(
+            "{m}; the outputs reached are in {} (--allow-partial accepts them with exit 0)",
+            dir.display()
+        ))),
+        _ => Ok(()),
+    }
 }
 
 fn seconds(value: Option<f64>, param: &'static str) -> Result<Option<Duration>, StudyError> {

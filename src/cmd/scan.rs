@@ -233,7 +233,7 @@ pub fn scan(args: ScanArgs) -> Result<(), StudyError> {
     };
     let outcome = run_scan(&scan, &args.out, &ctl)?;
     for (name, reason) in &outcome.skipped {
-        eprintln!("warning: point {name} has no results: {reason}");
+        eprintln!("warning: point {name}: {reason}");
     }
     if outcome.interrupted {
         return Err(StudyError::Interrupted(format!(

@@ -30,6 +30,10 @@ pub enum StudyError {
     /// mass drift, a kernel bound violated), with the numbers that explain it.
     #[error("{0}")]
     Numerical(String),
+    /// A run stopped before its last output (too few clusters left, nothing
+    /// left to merge); what it reached was written.
+    #[error("{0}")]
+    Incomplete(String),
     /// A long run stopped on request (signal or time limit) after writing a
     /// checkpoint it can resume from.
     #[error("{0}")]
@@ -117,6 +121,7 @@ impl StudyError {
             StudyError::Usage(m) => StudyError::Usage(format!("{what}: {m}")),
             StudyError::Numerical(m) => StudyError::Numerical(format!("{what}: {m}")),
             StudyError::Interrupted(m) => StudyError::Interrupted(format!("{what}: {m}")),
+            StudyError::Incomplete(m) => StudyError::Incomplete(format!("{what}: {m}")),
             e @ StudyError::OutputExists { .. } => e,
             StudyError::Io { context, source } => StudyError::Io {
                 context: format!("{what}: {context}"),

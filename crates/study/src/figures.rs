@@ -69,8 +69,26 @@ fn analyse_first(dir: &Path) -> Result<()> {
 /// and the local d_f (fig. 3, particles), the aspect ratio (fig. 6, with
 /// every `with` run), the linear-size collapse (fig. 7), and with `with`
 /// runs φ and s(t) side by side.
+/// Whether `dir` has an analysis of the run it holds: `exponents.json`
+/// names the same engine, the same number of outputs and the same last
+/// (t, s) as `run.json` and `moments.csv` (an analysis of an earlier run in
+/// the same directory is redone, never drawn).
+fn analysis_is_current(dir: &Path) -> bool {
+    let (Ok(e), Ok(meta), Ok(m)) = (
+        crate::run_dir::read_json::<Exponents>(&dir.join("exponents.json")),
+        crate::run_dir::read_json::<RunMeta>(&dir.join("run.json")),
+        crate::run_dir::Moments::read(&dir.join("moments.csv")),
+    ) else {
+        return false;
+    };
+    e.engine == meta.engine_name()
+        && e.output_times == m.len()
+        && m.t.last() == Some(&e.t)
+        && m.s.last() == Some(&e.s)
+}
+
 pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
-    if !dir.join("exponents.json").is_file() {
+    if !analysis_is_current(dir) {
         analyse_first(dir)?;
     }
     let meta: RunMeta = crate::run_dir::read_json(&dir.join("run.json"))?;
@@ -280,7 +298,7 @@ fn aspect_figure(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
     let mut aspect = Vec::new();
     for d in std::iter::once(dir).chain(with.iter().map(PathBuf::as_path)) {
         let path = d.join("aspect.csv");
-        if d.join("projections.csv").is_file() && !d.join("exponents.json").is_file() {
+        if d.join("projections.csv").is_file() && !analysis_is_current(d) {
             analyse_first(d)?;
         }
         if !path.is_file() {
@@ -358,7 +376,7 @@ fn engine_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
     if !with.is_empty() {
         let (mut phi, mut growth) = (Vec::new(), Vec::new());
         for d in std::iter::once(dir).chain(with.iter().map(PathBuf::as_path)) {
-            if !d.join("scaling.csv").is_file() {
+            if !analysis_is_current(d) {
                 analyse_first(d)?;
             }
             let m: RunMeta = crate::run_dir::read_json(&d.join("run.json"))?;

@@ -373,8 +373,10 @@ fn aspect_ratio(d_max: &[f64], aspect: &[f64]) -> (Vec<AspectBin>, Option<(f64, 
         e.2 += a * a;
         e.3 += 1;
     }
+    // a bin needs two projections for a standard error
     let table: Vec<AspectBin> = bins
         .values()
+        .filter(|b| b.3 >= 2)
         .map(|&(d, a, a2, n)| {
             let (mean, se) = smolsed_analysis::mean_se(a, a2, n);
             (d / n as f64, mean, se, n)

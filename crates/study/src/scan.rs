@@ -387,17 +387,21 @@ fn run_point(scan: &Scan, p: &Point, root: &Path, ctl: &ScanControl) -> Result<R
     }
     let options = scan.options_of(p);
     let ran = run_engine(scan, p, &dir, &options, resumable, ctl, started);
-    if let Err(e) = ran {
-        return match cannot_evolve(&e) {
-            Some(reason) => {
-                let row = skipped_row(scan, p, &options, reason, started);
-                std::fs::create_dir_all(&dir).io(|| format!("cannot create {}", dir.display()))?;
-                write_json_ordered(&dir, "point.json", &row)?;
-                Ok(row)
-            }
-            None => Err(e),
-        };
-    }
+    let note = match ran {
+        Ok(note) => note.unwrap_or_default(),
+        Err(e) => {
+            return match cannot_evolve(&e) {
+                Some(reason) => {
+                    let row = skipped_row(scan, p, &options, reason, started);
+                    std::fs::create_dir_all(&dir)
+                        .io(|| format!("cannot create {}", dir.display()))?;
+                    write_json_ordered(&dir, "point.json", &row)?;
+                    Ok(row)
+                }
+                None => Err(e),
+            };
+        }
+    };
     let windows = Windows {
         tau: scan.windows.tau,
         df: scan.windows.df,
@@ -428,7 +432,7 @@ fn run_point(scan: &Scan, p: &Point, root: &Path, ctl: &ScanControl) -> Result<R
         aspect_ratio: e.aspect_ratio,
         aspect_ratio_err: e.aspect_ratio_err,
         wall_seconds: started.elapsed().as_secs_f64(),
-        note: String::new(),
+        note,
     };
     write_json_ordered(&dir, "point.json", &row)?;
     Ok(row)
@@ -467,7 +471,8 @@ fn skipped_row(
     }
 }
 
-/// Runs the engine of one point into `dir`.
+/// Runs the engine of one point into `dir`; returns a note when the run
+/// stopped before its last output.
 fn run_engine(
     scan: &Scan,
     p: &Point,
@@ -476,7 +481,7 @@ fn run_engine(
     resumable: bool,
     ctl: &ScanControl,
     started: Instant,
-) -> Result<()> {
+) -> Result<Option<String>> {
     let command_line: Vec<String> = std::env::args().collect();
     let name = p.name.as_str();
     match scan.engine {
@@ -489,7 +494,7 @@ fn run_engine(
                     last = Instant::now();
                 }
             })
-            .and_then(|d| d.save(Some(dir), false).map(|_| ()))
+            .and_then(|d| d.save(Some(dir), false).map(|_| None))
         }
         Engine::Mc => {
             let problem = McProblem::resolve(options)?;
@@ -506,8 +511,14 @@ fn run_engine(
                     );
                 }
             };
-            crate::run_mc(&problem, command_line, &progress)
-                .and_then(|d| d.save(Some(dir), false).map(|_| ()))
+            let data = crate::run_mc(&problem, command_line, &progress)?;
+            data.save(Some(dir), false)?;
+            Ok(match &data.meta.engine {
+                crate::run_dir::EngineMeta::Mc(m) => {
+                    m.message.as_ref().map(|m| format!("incomplete: {m}"))
+                }
+                _ => None,
+            })
         }
         Engine::Particles => {
             let start = if resumable {
@@ -529,7 +540,7 @@ fn run_engine(
                 )
             };
             particles::particles_into_dir(start, None, None, ctl.stop, &progress, command_line)
-                .map(|_| ())
+                .map(|_| None)
         }
     }
 }

@@ -67,7 +67,9 @@ fn moments_of(sol: &Solution) -> Moments {
             v.push(sol.system.moment(&u, 3.0));
         }
         if let Some(v) = m.lost_mass.as_mut() {
-            v.push(sol.system.lost(&u).1);
+            // the sink's mass is ≥ 0; a step's round-off can leave it at
+            // −1e-14 of the total, which is written as 0 (see Rounding)
+            v.push(sol.system.lost(&u).1.max(0.0));
         }
     }
     m
@@ -75,6 +77,13 @@ fn moments_of(sol: &Solution) -> Moments {
 
 /// Every bin of every output, with the mean mass of each bin's clusters
 /// (`c + h S/N` of the Galerkin cell, the pivot where it is empty).
+///
+/// Counts are written ≥ 0: the explicit steps leave cells at the growing
+/// front at round-off below zero (down to −3e-18 n0, while a count below
+/// −10 atol stops the run as a numerical failure). Those are written as 0;
+/// the moments are the state's own, so number and mass stay exactly
+/// conserved in `moments.csv`, and the clipped counts are counted in
+/// `run.json` (`conservation.clipped_counts`, `most_negative_count`).
 fn distribution_of(sol: &Solution) -> DistributionTable {
     let mut d = DistributionTable {
         mean_mass: Some(Vec::new()),
@@ -90,7 +99,7 @@ fn distribution_of(sol: &Solution) -> DistributionTable {
             } else {
                 bin.pivot
             };
-            d.push(snap.t, b, bin, n);
+            d.push(snap.t, b, bin, n.max(0.0));
             if let Some(v) = d.mean_mass.as_mut() {
                 v.push(mean);
             }
@@ -101,15 +110,18 @@ fn distribution_of(sol: &Solution) -> DistributionTable {
 
 fn metadata(problem: &OdeProblem, sol: &Solution, moments: &Moments) -> OdeMeta {
     let final_state = sol.snapshots.last().map(|s| sol.state_on_final_grid(s));
+    // round-off negatives of the sink are written as 0 (see `clipped`)
     let (lost_n, lost_m) = final_state
         .as_ref()
         .map_or((0.0, 0.0), |u| sol.system.lost(u));
+    let (lost_n, lost_m) = (lost_n.max(0.0), lost_m.max(0.0));
     let lost = moments.lost_mass.as_deref().unwrap_or(&[]);
     let mass0 = match (moments.m1.first(), lost.first()) {
         (Some(m1), Some(l)) => m1 + l,
         _ => f64::NAN,
     };
     let grid = sol.system.grid();
+    let clipped = clipped(sol);
     OdeMeta {
         parameters: problem.clone(),
         kernel: KernelInfo::of(&problem.kernel),
@@ -133,6 +145,9 @@ fn metadata(problem: &OdeProblem, sol: &Solution, moments: &Moments) -> OdeMeta 
         stop_reason: sol.stop_reason,
         outputs: moments.len(),
         conservation: Conservation {
+            clipped_counts: clipped.0,
+            most_negative_count: clipped.1,
+            most_negative_lost_mass: clipped.2,
             max_relative_mass_drift: sol.max_mass_drift,
             mass_past_top: lost_m,
             number_past_top: lost_n,
@@ -140,4 +155,21 @@ fn metadata(problem: &OdeProblem, sol: &Solution, moments: &Moments) -> OdeMeta 
         },
         warnings: problem.setup().warnings(),
     }
+}
+
+/// How many written counts were round-off negatives set to 0, the most
+/// negative of them, and the most negative mass past the top (0 if none).
+fn clipped(sol: &Solution) -> (usize, f64, f64) {
+    let (mut n, mut worst, mut lost) = (0, 0.0f64, 0.0f64);
+    for snap in &sol.snapshots {
+        for b in 0..snap.n_bins {
+            let c = snap.state[2 * b];
+            if c < 0.0 {
+                n += 1;
+                worst = worst.min(c);
+            }
+        }
+        lost = lost.min(snap.state[2 * snap.n_bins + 1]);
+    }
+    (n, worst, lost)
 }

@@ -131,6 +131,15 @@ pub struct SolverInfo {
 /// Conservation diagnostics of an ODE run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Conservation {
+    /// Counts of `distribution.csv` that were round-off negatives, written as 0.
+    #[serde(default)]
+    pub clipped_counts: usize,
+    /// The most negative of them (number per unit volume; 0 if none).
+    #[serde(default, deserialize_with = "super::nan_if_null")]
+    pub most_negative_count: f64,
+    /// The most negative mass past the top before it was written as 0.
+    #[serde(default, deserialize_with = "super::nan_if_null")]
+    pub most_negative_lost_mass: f64,
     /// Largest |M1 + mass past the top − M1(0)| / M1(0) seen.
     #[serde(deserialize_with = "super::nan_if_null")]
     pub max_relative_mass_drift: f64,

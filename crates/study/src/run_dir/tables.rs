@@ -214,7 +214,7 @@ impl Moments {
         } else {
             None
         };
-        Ok(Moments {
+        let m = Moments {
             t: t.f64("t")?,
             m0: t.f64("m0")?,
             m1: t.f64("m1")?,
@@ -223,7 +223,13 @@ impl Moments {
             m3: t.f64_opt("m3")?,
             lost_mass: t.f64_opt("lost_mass")?,
             se,
-        })
+        };
+        check_range(path, "t", &m.t, 0.0, false)?;
+        check_range(path, "m0", &m.m0, 0.0, false)?;
+        check_range(path, "m1", &m.m1, 0.0, true)?;
+        check_range(path, "m2", &m.m2, 0.0, true)?;
+        check_range(path, "s", &m.s, 0.0, true)?;
+        Ok(m)
     }
 }
 
@@ -302,7 +308,7 @@ impl DistributionTable {
     /// Reads `distribution.csv` by column name.
     pub fn read(path: &Path) -> Result<Self> {
         let t = Csv::read(path)?;
-        Ok(DistributionTable {
+        let d = DistributionTable {
             t: t.f64("t")?,
             bin: t.usize("bin")?,
             m_lo: t.f64("m_lo")?,
@@ -312,7 +318,21 @@ impl DistributionTable {
             density: t.f64("density")?,
             mean_mass: t.f64_opt("mean_mass")?,
             count_se: t.f64_opt("count_se")?,
-        })
+        };
+        check_range(path, "t", &d.t, 0.0, false)?;
+        check_range(path, "m_lo", &d.m_lo, 0.0, true)?;
+        check_range(path, "count", &d.count, 0.0, false)?;
+        check_range(path, "density", &d.density, 0.0, false)?;
+        if let Some(r) = (0..d.len()).find(|&r| !(d.m_hi[r] > d.m_lo[r] && d.m_hi[r].is_finite())) {
+            return Err(usage(format!(
+                "{} data row {}, column m_hi: {} is not above m_lo = {}",
+                path.display(),
+                r + 1,
+                d.m_hi[r],
+                d.m_lo[r]
+            )));
+        }
+        Ok(d)
     }
 
     /// The rows grouped by output time, in file order, as the analysis
@@ -393,7 +413,7 @@ impl ClusterTable {
         let t = Csv::read(path)?;
         let n = t.rows();
         let nan = || vec![f64::NAN; n];
-        Ok(ClusterTable {
+        let c = ClusterTable {
             run: t.usize("run")?,
             t: t.f64_opt("t")?.unwrap_or_else(nan),
             mass: t.f64("mass")?,
@@ -406,7 +426,10 @@ impl ClusterTable {
             r_enc: t.f64_opt("r_enc")?.unwrap_or_else(nan),
             parent_a: t.f64_opt("parent_a")?.unwrap_or_else(nan),
             parent_b: t.f64_opt("parent_b")?.unwrap_or_else(nan),
-        })
+        };
+        check_range(path, "mass", &c.mass, 0.0, true)?;
+        check_range(path, "rg", &c.rg, 0.0, true)?;
+        Ok(c)
     }
 
     /// The records as the analysis crate's (run, mass, R_g).
@@ -507,6 +530,27 @@ impl SampleTable {
             b: (0..x2.len()).map(|k| [x2[k], y2[k], z2[k]]).collect(),
         })
     }
+}
+
+/// Refuses a column whose values are not finite, or below `min` (with
+/// `strict`, at or below): the file, the data row and the column are named.
+fn check_range(path: &Path, name: &str, values: &[f64], min: f64, strict: bool) -> Result<()> {
+    for (row, &v) in values.iter().enumerate() {
+        let bad = !v.is_finite() || v < min || (strict && v <= min);
+        if bad {
+            let need = if strict {
+                format!("a finite number > {min}")
+            } else {
+                format!("a finite number ≥ {min}")
+            };
+            return Err(usage(format!(
+                "{} data row {}, column {name}: {v} is not {need}",
+                path.display(),
+                row + 1
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// A CSV file read whole: its header and its records as text, columns
