@@ -27,15 +27,12 @@ pub struct CommonArgs {
     pub config: Option<PathBuf>,
 }
 
-/// Flags of the kernel engines (run, mc).
+/// Flags of the kernel engines (run, mc) that a scan passes to every point.
 #[derive(Debug, Clone, Default, Args)]
-pub struct KernelArgs {
+pub struct StartArgs {
     /// Kernel: diffsed, constant, sum or product [default: diffsed].
     #[arg(long)]
     pub kernel: Option<String>,
-    /// Fractal dimension d_f in (1, 3] [default: max(2, 1/(1-α)) for α ≤ 2/3, 3 above].
-    #[arg(long, allow_negative_numbers = true)]
-    pub df: Option<f64>,
     /// Initial condition: rods (equal numbers of masses 1 and 2) or monodisperse [default: rods].
     #[arg(long)]
     pub init: Option<String>,
@@ -45,12 +42,22 @@ pub struct KernelArgs {
     /// K: integer masses 1..K get a bin each [default: 16, more above 40 bins per decade so that no cell is narrower than 1].
     #[arg(long, allow_negative_numbers = true)]
     pub exact_below: Option<u64>,
-    /// Geometric bins per decade above K [default: 20].
-    #[arg(long, allow_negative_numbers = true)]
-    pub bins_per_decade: Option<u64>,
     /// Output times t1,t2,...; the run ends at the last.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub times: Option<Vec<f64>>,
+}
+
+/// Flags of the kernel engines (run, mc).
+#[derive(Debug, Clone, Default, Args)]
+pub struct KernelArgs {
+    #[command(flatten)]
+    pub start: StartArgs,
+    /// Fractal dimension d_f in (1, 3] [default: max(2, 1/(1-α)) for α ≤ 2/3, 3 above].
+    #[arg(long, allow_negative_numbers = true)]
+    pub df: Option<f64>,
+    /// Geometric bins per decade above K [default: 20].
+    #[arg(long, allow_negative_numbers = true)]
+    pub bins_per_decade: Option<u64>,
 }
 
 /// Flags of the rate equations only.
@@ -166,18 +173,28 @@ impl CommonArgs {
     }
 }
 
-impl KernelArgs {
-    fn options(&self) -> RunOptions {
+impl StartArgs {
+    /// The options of this group.
+    pub fn options(&self) -> RunOptions {
         RunOptions {
             kernel: self.kernel.clone(),
-            df: self.df,
             init: self.init.clone(),
             n0: self.n0,
             exact_below: self.exact_below,
-            bins_per_decade: self.bins_per_decade,
             times: self.times.clone(),
             ..Default::default()
         }
+    }
+}
+
+impl KernelArgs {
+    fn options(&self) -> RunOptions {
+        RunOptions {
+            df: self.df,
+            bins_per_decade: self.bins_per_decade,
+            ..Default::default()
+        }
+        .or(self.start.options())
     }
 }
 

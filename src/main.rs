@@ -102,59 +102,20 @@ fn foreign_flag(e: &clap::Error) -> Option<String> {
         return None;
     };
     let name = arg.split('=').next().unwrap_or(arg);
-    let argv: Vec<String> = std::env::args().collect();
-    let command = argv.get(1)?;
-    let engine_flags: [(&str, &[&str]); 3] = [
-        (
-            "run",
-            &[
-                "--kernel",
-                "--df",
-                "--init",
-                "--n0",
-                "--exact-below",
-                "--bins-per-decade",
-                "--times",
-                "--max-mass",
-                "--method",
-                "--scheme",
-                "--rtol",
-                "--atol",
-            ],
-        ),
-        (
-            "mc",
-            &[
-                "--kernel",
-                "--df",
-                "--init",
-                "--n0",
-                "--exact-below",
-                "--bins-per-decade",
-                "--times",
-                "--runs",
-                "--seed",
-                "--particles",
-            ],
-        ),
-        (
-            "particles",
-            &[
-                "--runs",
-                "--seed",
-                "--monomers",
-                "--monomer",
-                "--checkpoint-every",
-                "--time-limit",
-                "--resume",
-            ],
-        ),
-    ];
-    let known_elsewhere = engine_flags
-        .iter()
-        .any(|(c, flags)| c != command && flags.contains(&name));
-    (known_elsewhere && ["run", "mc", "particles"].contains(&command.as_str()))
-        .then(|| format!("{name} does not apply to smolsed {command}"))
+    let command = std::env::args().nth(1)?;
+    let engines = ["run", "mc", "particles"];
+    if !engines.contains(&command.as_str()) {
+        return None;
+    }
+    // the flags of the other engine commands, from clap's own definitions
+    let cli = <Cli as clap::CommandFactory>::command();
+    let elsewhere = engines.iter().filter(|c| **c != command).any(|c| {
+        cli.find_subcommand(c).is_some_and(|sub| {
+            sub.get_arguments()
+                .any(|a| a.get_long().is_some_and(|l| format!("--{l}") == name))
+        })
+    });
+    elsewhere.then(|| format!("{name} does not apply to smolsed {command}"))
 }
 
 fn main() -> ExitCode {

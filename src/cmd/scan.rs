@@ -1,6 +1,6 @@
 //! `smolsed scan` and `smolsed merge`: the library's scans from flags.
 
-use crate::args::{EnsembleArgs, SolverArgs};
+use crate::args::{EnsembleArgs, SolverArgs, StartArgs};
 use crate::cmd::analyze::parse_window;
 use crate::progress::spinner;
 use clap::Args;
@@ -44,21 +44,8 @@ pub struct ScanArgs {
     /// Output when s = M2/M1 reaches s1,s2,... (every point).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub s_values: Option<Vec<f64>>,
-    /// (ode, mc) Kernel: diffsed, constant, sum or product.
-    #[arg(long)]
-    pub kernel: Option<String>,
-    /// (ode, mc) Initial condition: rods or monodisperse.
-    #[arg(long)]
-    pub init: Option<String>,
-    /// (ode, mc) Total initial number per unit volume.
-    #[arg(long, allow_negative_numbers = true)]
-    pub n0: Option<f64>,
-    /// (ode, mc) K: integer masses 1..K get a bin each.
-    #[arg(long, allow_negative_numbers = true)]
-    pub exact_below: Option<u64>,
-    /// (ode, mc) Output times t1,t2,...
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    pub times: Option<Vec<f64>>,
+    #[command(flatten)]
+    pub start: StartArgs,
     #[command(flatten)]
     pub solver: SolverArgs,
     #[command(flatten)]
@@ -138,11 +125,6 @@ impl ScanArgs {
     fn options(&self) -> RunOptions {
         RunOptions {
             s_values: self.s_values.clone(),
-            kernel: self.kernel.clone(),
-            init: self.init.clone(),
-            n0: self.n0,
-            exact_below: self.exact_below,
-            times: self.times.clone(),
             max_mass: self.solver.max_mass,
             method: self.solver.method.clone(),
             scheme: self.solver.scheme.clone(),
@@ -155,6 +137,7 @@ impl ScanArgs {
             monomer: self.monomer.clone(),
             ..Default::default()
         }
+        .or(self.start.options())
     }
 
     /// The library's scan.
