@@ -72,24 +72,14 @@ pub struct Counters {
 }
 
 /// Errors of the simulation.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParticleError {
     /// All clusters fall at the same speed: no close approach can happen.
+    #[error(
+        "every cluster falls at the same speed, so no collision can happen (use a mixture of sizes)"
+    )]
     NoRelativeMotion,
 }
-
-impl std::fmt::Display for ParticleError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            ParticleError::NoRelativeMotion => write!(
-                f,
-                "every cluster falls at the same speed, so no collision can happen (use a mixture of sizes)"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for ParticleError {}
 
 /// One system of clusters in a volume V = N0/n0. Serialises whole — the
 /// random stream and the speed classes' running sums with their rounding
