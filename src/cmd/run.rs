@@ -67,11 +67,11 @@ fn print_ode(dir: &Path, p: &OdeProblem, data: &RunData) {
     let EngineMeta::Ode(meta) = &data.meta.engine else {
         return;
     };
-    let kernel = match p.kernel {
-        smolsed_kernel::BuiltinKernel::Diffsed { alpha, df } => {
+    let kernel = match p.kernel.builtin() {
+        Some(smolsed_kernel::BuiltinKernel::Diffsed { alpha, df }) => {
             format!("diffsed (alpha = {alpha}, d_f = {df:.4})")
         }
-        k => smolsed_kernel::Kernel::name(&k).to_string(),
+        _ => p.kernel.name().to_string(),
     };
     println!("smolsed run: {kernel}, {:?} start, n0 = {}", p.init, p.n0);
     println!(

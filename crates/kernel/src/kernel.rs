@@ -1,6 +1,7 @@
 //! Collision kernels K(x, y) and their values on a grid.
 
 use crate::{KernelError, MassGrid};
+use rustc_hash::FxHashMap;
 use serde::{Deserialize, Serialize};
 use std::fmt::Debug;
 
@@ -21,15 +22,125 @@ pub trait Kernel: Debug + Send + Sync {
     /// bound). The default, 1.5 × the largest value on a 9 × 9 grid of the
     /// box, suits smooth kernels; the built-in kernels give exact bounds.
     fn bound(&self, x: (f64, f64), y: (f64, f64)) -> f64 {
-        let mut max = 0.0f64;
+        let mut xs = Vec::with_capacity(81);
+        let mut ys = Vec::with_capacity(81);
         for a in 0..9 {
             for b in 0..9 {
-                let xv = x.0 + (x.1 - x.0) * a as f64 / 8.0;
-                let yv = y.0 + (y.1 - y.0) * b as f64 / 8.0;
-                max = max.max(self.rate(xv, yv));
+                xs.push(x.0 + (x.1 - x.0) * a as f64 / 8.0);
+                ys.push(y.0 + (y.1 - y.0) * b as f64 / 8.0);
             }
         }
-        1.5 * max
+        let mut k = vec![0.0; xs.len()];
+        self.rates(&xs, &ys, &mut k);
+        1.5 * k.iter().fold(0.0f64, |m, &v| m.max(v))
+    }
+
+    /// K at many points at once: `out[n] = K(x[n], y[n])` (the three
+    /// slices have one length). The default calls [`Kernel::rate`] for each;
+    /// a kernel with a costly call (one defined in Python) evaluates the
+    /// whole batch in one call.
+    fn rates(&self, x: &[f64], y: &[f64], out: &mut [f64]) {
+        for ((o, &a), &b) in out.iter_mut().zip(x).zip(y) {
+            *o = self.rate(a, b);
+        }
+    }
+
+    /// True when one call of [`Kernel::rates`] over many points is much
+    /// cheaper than a call of [`Kernel::rate`] per point. Table builders
+    /// (the ODE's pair tables) then collect the points of a build first and
+    /// evaluate them in one batch (see [`Tabulated`]).
+    fn batched(&self) -> bool {
+        false
+    }
+}
+
+/// A kernel that records the points it is asked for and answers 1: the
+/// first pass of a batched table build, which learns where a kernel will
+/// be evaluated without evaluating it.
+#[derive(Debug, Default)]
+pub struct Recorder {
+    points: std::sync::Mutex<Vec<(f64, f64)>>,
+}
+
+impl Recorder {
+    /// The points asked for so far, in no particular order, repeats included.
+    pub fn into_points(self) -> Vec<(f64, f64)> {
+        self.points.into_inner().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+impl Kernel for Recorder {
+    fn rate(&self, x: f64, y: f64) -> f64 {
+        self.points
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push((x, y));
+        1.0
+    }
+
+    fn name(&self) -> &str {
+        "recorder"
+    }
+}
+
+/// A kernel's values at a set of points, evaluated in one batch, looked up
+/// by the points' exact bits; a point outside the set is passed to the
+/// kernel itself. The second pass of a batched table build: it returns
+/// exactly what the kernel returns, so tables built through it are those
+/// built with the kernel directly.
+#[derive(Debug)]
+pub struct Tabulated<'a> {
+    kernel: &'a dyn Kernel,
+    values: FxHashMap<(u64, u64), f64>,
+}
+
+impl<'a> Tabulated<'a> {
+    /// Evaluates `kernel` at `points` with one call of [`Kernel::rates`]
+    /// (each distinct point once).
+    pub fn new(kernel: &'a dyn Kernel, points: Vec<(f64, f64)>) -> Self {
+        let mut values: FxHashMap<(u64, u64), f64> =
+            FxHashMap::with_capacity_and_hasher(points.len() / 2, Default::default());
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        for (a, b) in points {
+            if let std::collections::hash_map::Entry::Vacant(e) =
+                values.entry((a.to_bits(), b.to_bits()))
+            {
+                e.insert(0.0);
+                x.push(a);
+                y.push(b);
+            }
+        }
+        let mut k = vec![0.0; x.len()];
+        if !x.is_empty() {
+            kernel.rates(&x, &y, &mut k);
+        }
+        for ((a, b), v) in x.iter().zip(&y).zip(k) {
+            values.insert((a.to_bits(), b.to_bits()), v);
+        }
+        Tabulated { kernel, values }
+    }
+
+    /// Number of distinct points held.
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
+    /// True when no point is held.
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+}
+
+impl Kernel for Tabulated<'_> {
+    fn rate(&self, x: f64, y: f64) -> f64 {
+        match self.values.get(&(x.to_bits(), y.to_bits())) {
+            Some(&v) => v,
+            None => self.kernel.rate(x, y),
+        }
+    }
+
+    fn name(&self) -> &str {
+        self.kernel.name()
     }
 }
 

@@ -27,7 +27,7 @@ pub use error::KernelError;
 /// square of it (about 300 bytes per pair, 2.4 GB at this size).
 pub const MAX_BINS: usize = 4000;
 pub use grid::{Bin, BinKind, GridSpec, MassGrid};
-pub use kernel::{BuiltinKernel, Kernel, KernelMatrix, self_consistent_df};
+pub use kernel::{BuiltinKernel, Kernel, KernelMatrix, Recorder, Tabulated, self_consistent_df};
 
 /// When an engine writes output; the run ends at the last one. Shared by
 /// every engine so that a run's stop condition means the same everywhere.

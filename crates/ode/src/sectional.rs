@@ -168,26 +168,47 @@ impl Sectional {
             .map(|b| b.lo)
             .chain(std::iter::once(grid.top()))
             .collect();
+        // pairs are stored row by row (j, then i ≤ j): an old row is a
+        // contiguous run of the old table
+        let old_rows = previous.map(|old| old.rows()).unwrap_or_default();
+        // a kernel that prefers batches is evaluated in one call: a first
+        // pass records the points the tables need, a second builds them
+        // from the batch's values (the same numbers as a direct build)
+        let tabulated;
+        let builder_kernel: &dyn Kernel = if kernel.batched() {
+            let points: Vec<(f64, f64)> = (0..n)
+                .into_par_iter()
+                .flat_map_iter(|j| {
+                    let recorder = smolsed_kernel::Recorder::default();
+                    let probe = TableBuilder {
+                        grid: &grid,
+                        kernel: &recorder,
+                        scheme,
+                        centre: &centre,
+                        half: &half,
+                        exact: &exact,
+                        edges: &edges,
+                    };
+                    match (previous, old_rows.get(j)) {
+                        (Some(old), Some(range)) => probe.row_from(old, range.clone()),
+                        _ => probe.row(j),
+                    };
+                    recorder.into_points()
+                })
+                .collect();
+            tabulated = smolsed_kernel::Tabulated::new(kernel.as_ref(), points);
+            &tabulated
+        } else {
+            kernel.as_ref()
+        };
         let builder = TableBuilder {
             grid: &grid,
-            kernel: kernel.as_ref(),
+            kernel: builder_kernel,
             scheme,
             centre: &centre,
             half: &half,
             exact: &exact,
             edges: &edges,
-        };
-        // pairs are stored row by row (j, then i ≤ j): an old row is a
-        // contiguous run of the old table
-        let old_rows: Vec<std::ops::Range<usize>> = match previous {
-            Some(old) => (0..old.n_bins())
-                .map(|j| {
-                    let start = old.pairs.partition_point(|p| (p.j as usize) < j);
-                    let end = old.pairs.partition_point(|p| (p.j as usize) <= j);
-                    start..end
-                })
-                .collect(),
-            None => Vec::new(),
         };
         let rows: Vec<(Vec<Pair>, Vec<Birth>)> = (0..n)
             .into_par_iter()
@@ -218,6 +239,17 @@ impl Sectional {
             births,
             limited_state: Scratch::default(),
         }
+    }
+
+    /// The range of `pairs` that holds each row j (the pairs (i, j), i ≤ j).
+    fn rows(&self) -> Vec<std::ops::Range<usize>> {
+        (0..self.n_bins())
+            .map(|j| {
+                let start = self.pairs.partition_point(|p| (p.j as usize) < j);
+                let end = self.pairs.partition_point(|p| (p.j as usize) <= j);
+                start..end
+            })
+            .collect()
     }
 
     /// The grid the tables were built for.

@@ -8,6 +8,7 @@
 //! Options that do not apply to an engine are refused, not ignored.
 
 use crate::error::{Result, invalid, usage};
+use crate::run_dir::KernelChoice;
 use serde::{Deserialize, Serialize};
 use smolsed_kernel::{BuiltinKernel, GridSpec, Outputs};
 use smolsed_ode::{Init, Method, Scheme, SolverOptions};
@@ -88,6 +89,10 @@ pub struct RunOptions {
     pub monomers: Option<i64>,
     /// rods or rosettes [rods] (particles).
     pub monomer: Option<String>,
+    /// A kernel of the user's in place of a named one (ODE, MC; the Python
+    /// package's callables). Not a config-file key.
+    #[serde(skip)]
+    pub user_kernel: Option<crate::run_dir::UserKernel>,
 }
 
 impl RunOptions {
@@ -116,7 +121,8 @@ impl RunOptions {
             runs,
             seed,
             monomers,
-            monomer
+            monomer,
+            user_kernel
         );
         self
     }
@@ -146,7 +152,8 @@ impl RunOptions {
             runs,
             seed,
             monomers,
-            monomer
+            monomer,
+            user_kernel
         );
         v
     }
@@ -164,8 +171,9 @@ impl RunOptions {
 }
 
 /// The options every kernel engine (ODE, MC) takes.
-const KERNEL_OPTIONS: [&str; 8] = [
+const KERNEL_OPTIONS: [&str; 9] = [
     "kernel",
+    "user_kernel",
     "alpha",
     "df",
     "init",
@@ -230,7 +238,7 @@ fn count(
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct KernelSetup {
     /// The kernel with its parameters.
-    pub kernel: BuiltinKernel,
+    pub kernel: KernelChoice,
     /// The initial distribution.
     pub init: Init,
     /// Total initial number per unit volume.
@@ -244,14 +252,25 @@ pub struct KernelSetup {
 impl KernelSetup {
     /// Applies defaults to the shared options and checks them.
     pub fn resolve(o: &RunOptions) -> Result<Self> {
-        let kernel_name = o.kernel.as_deref().unwrap_or("diffsed");
+        let kernel_name = match (&o.kernel, &o.user_kernel) {
+            (Some(_), Some(_)) => {
+                return Err(usage(
+                    "give either a kernel name or a user kernel, not both",
+                ));
+            }
+            (_, Some(_)) => "user",
+            (name, None) => name.as_deref().unwrap_or("diffsed"),
+        };
         let alpha = o.alpha.unwrap_or(DEFAULT_ALPHA);
         if kernel_name != "diffsed" && (o.alpha.is_some() || o.df.is_some()) {
             return Err(usage(format!(
                 "alpha and d_f apply to the diffsed kernel only (kernel is {kernel_name})"
             )));
         }
-        let kernel = BuiltinKernel::from_name(kernel_name, alpha, o.df)?;
+        let kernel = match &o.user_kernel {
+            Some(u) => KernelChoice::User(Box::new(u.clone())),
+            None => KernelChoice::Builtin(BuiltinKernel::from_name(kernel_name, alpha, o.df)?),
+        };
         let init = match o.init.as_deref().unwrap_or("rods") {
             "rods" => Init::Rods,
             "monodisperse" => Init::Monodisperse,
@@ -261,7 +280,9 @@ impl KernelSetup {
                 )));
             }
         };
-        if matches!(kernel, BuiltinKernel::Diffsed { .. }) && init == Init::Monodisperse {
+        if matches!(kernel, KernelChoice::Builtin(BuiltinKernel::Diffsed { .. }))
+            && init == Init::Monodisperse
+        {
             return Err(usage(
                 "the diffsed kernel vanishes for equal masses: a monodisperse start never evolves (start from rods)",
             ));
@@ -276,7 +297,7 @@ impl KernelSetup {
             max_mass: o.max_mass,
         };
         grid.validate()?;
-        let outputs = Self::outputs(o, kernel, init, n0, &grid)?;
+        let outputs = Self::outputs(o, kernel.builtin().copied(), init, n0, &grid)?;
         if let Some(cap) = grid.max_mass
             && cap < init.max_mass()
         {
@@ -302,7 +323,7 @@ impl KernelSetup {
     /// grid (s below its largest mass).
     fn outputs(
         o: &RunOptions,
-        kernel: BuiltinKernel,
+        kernel: Option<BuiltinKernel>,
         init: Init,
         n0: f64,
         grid: &GridSpec,
@@ -311,7 +332,7 @@ impl KernelSetup {
             (Some(_), Some(_)) => Err(usage("give either output times or s-values, not both")),
             (Some(t), None) => {
                 increasing("times", &t)?;
-                if matches!(kernel, BuiltinKernel::Product) {
+                if matches!(kernel, Some(BuiltinKernel::Product)) {
                     let gel = 1.0 / n0;
                     if let Some(&last) = t.last()
                         && last >= gel
@@ -351,18 +372,18 @@ impl KernelSetup {
     /// mean-field equations gel instantly (Van Dongen & Ernst 1987).
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
-        if let BuiltinKernel::Diffsed { alpha, df } = self.kernel {
-            let nu = self.kernel.nu();
+        if let KernelChoice::Builtin(k @ BuiltinKernel::Diffsed { alpha, df }) = self.kernel {
+            let nu = k.nu();
             if nu > 1.0 {
                 w.push(format!(
                     "nu = max(alpha + 1/d_f, 2/d_f) = {nu:.4} > 1 for alpha = {alpha}, d_f = {df:.4}: \
                      the mean-field equations gel instantly (Van Dongen 1987), results depend on the largest mass and are not converged"
                 ));
             }
-            if self.kernel.homogeneity() > 1.0 {
+            if k.homogeneity() > 1.0 {
                 w.push(format!(
                     "lambda = alpha + 1/d_f = {:.4} > 1: a gelling kernel",
-                    self.kernel.homogeneity()
+                    k.homogeneity()
                 ));
             }
         }
@@ -435,7 +456,7 @@ impl OdeProblem {
     /// The shared part.
     pub fn setup(&self) -> KernelSetup {
         KernelSetup {
-            kernel: self.kernel,
+            kernel: self.kernel.clone(),
             init: self.init,
             n0: self.n0,
             grid: self.grid,

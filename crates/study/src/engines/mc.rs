@@ -31,7 +31,7 @@ pub fn run_mc(
         min_clusters: MIN_CLUSTERS,
     };
     let grid = MassGrid::new(setup.grid, problem.total_mass())?;
-    let kernel: Arc<dyn Kernel> = Arc::new(setup.kernel);
+    let kernel: Arc<dyn Kernel> = setup.kernel.implementation()?;
     let ensemble = run_ensemble(
         kernel,
         &problem.components(),
@@ -67,7 +67,7 @@ pub fn run_mc(
     let c = ensemble.counters;
     let meta = McMeta {
         parameters: McParameters {
-            kernel: setup.kernel,
+            kernel: setup.kernel.clone(),
             init: setup.init,
             n0: setup.n0,
             grid: setup.grid,

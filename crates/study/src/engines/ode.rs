@@ -18,7 +18,7 @@ pub fn run_ode(
     command_line: Vec<String>,
     progress: impl FnMut(f64, f64),
 ) -> Result<RunData> {
-    let kernel: Arc<dyn Kernel> = Arc::new(problem.kernel);
+    let kernel: Arc<dyn Kernel> = problem.kernel.implementation()?;
     let solution = solve_from_init(
         problem.grid,
         kernel,

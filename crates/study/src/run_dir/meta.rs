@@ -44,6 +44,86 @@ pub enum EngineMeta {
     Particles(ParticleMeta),
 }
 
+/// The kernel of a kernel engine (ODE, MC): a built-in one, recorded in
+/// `run.json` by its parameters, or a user's (a Python callable), recorded by
+/// its description. A built-in kernel serialises exactly as
+/// [`BuiltinKernel`] does.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum KernelChoice {
+    /// One of the built-in kernels.
+    Builtin(BuiltinKernel),
+    /// A kernel the user supplied (boxed: it is rare and large).
+    User(Box<UserKernel>),
+}
+
+impl KernelChoice {
+    /// The built-in kernel, if it is one.
+    pub fn builtin(&self) -> Option<&BuiltinKernel> {
+        match self {
+            KernelChoice::Builtin(k) => Some(k),
+            KernelChoice::User(_) => None,
+        }
+    }
+
+    /// The kernel to evaluate. A user kernel read back from `run.json` has
+    /// no implementation and cannot be re-run.
+    pub fn implementation(&self) -> crate::Result<std::sync::Arc<dyn smolsed_kernel::Kernel>> {
+        match self {
+            KernelChoice::Builtin(k) => Ok(std::sync::Arc::new(*k)),
+            KernelChoice::User(u) => u.kernel.clone().ok_or_else(|| {
+                crate::usage(format!(
+                    "the user kernel '{}' was read from a file and cannot be evaluated",
+                    u.description
+                ))
+            }),
+        }
+    }
+
+    /// Its name in `run.json`: `diffsed`, `constant`, `sum`, `product` or `user`.
+    pub fn name(&self) -> &str {
+        use smolsed_kernel::Kernel;
+        match self {
+            KernelChoice::Builtin(k) => k.name(),
+            KernelChoice::User(_) => "user",
+        }
+    }
+}
+
+/// A user's kernel: its description in `run.json` (`name` is always
+/// `user`) and, in memory, the kernel itself.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct UserKernel {
+    /// Always `user`: tells a user kernel from the built-in ones in `run.json`.
+    pub name: String,
+    /// What the user gave (a Python callable's `repr`).
+    pub description: String,
+    /// The kernel; `None` once read back from a file.
+    #[serde(skip)]
+    pub kernel: Option<std::sync::Arc<dyn smolsed_kernel::Kernel>>,
+}
+
+impl UserKernel {
+    /// A user kernel described by `description`.
+    pub fn new(
+        description: impl Into<String>,
+        kernel: std::sync::Arc<dyn smolsed_kernel::Kernel>,
+    ) -> Self {
+        UserKernel {
+            name: "user".into(),
+            description: description.into(),
+            kernel: Some(kernel),
+        }
+    }
+}
+
+impl PartialEq for UserKernel {
+    /// Two user kernels are the same when they are described the same.
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name && self.description == other.description
+    }
+}
+
 /// The kernel's name and exponents λ (homogeneity) and ν (paper eq. 10).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct KernelInfo {
@@ -58,13 +138,20 @@ pub struct KernelInfo {
 }
 
 impl KernelInfo {
-    /// The exponents of a built-in kernel.
-    pub fn of(k: &BuiltinKernel) -> Self {
-        use smolsed_kernel::Kernel;
-        KernelInfo {
-            name: k.name().to_string(),
-            lambda: k.homogeneity(),
-            nu: k.nu(),
+    /// The exponents of a built-in kernel; a user kernel's are unknown
+    /// (NaN, `null` in `run.json`).
+    pub fn of(k: &KernelChoice) -> Self {
+        match k {
+            KernelChoice::Builtin(k) => KernelInfo {
+                name: smolsed_kernel::Kernel::name(k).to_string(),
+                lambda: k.homogeneity(),
+                nu: k.nu(),
+            },
+            KernelChoice::User(_) => KernelInfo {
+                name: "user".into(),
+                lambda: f64::NAN,
+                nu: f64::NAN,
+            },
         }
     }
 }
@@ -73,7 +160,7 @@ impl KernelInfo {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OdeParameters {
     /// The kernel with its parameters.
-    pub kernel: BuiltinKernel,
+    pub kernel: KernelChoice,
     /// The initial distribution.
     pub init: Init,
     /// Total initial number per unit volume.
@@ -179,7 +266,7 @@ pub struct OdeMeta {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct McParameters {
     /// The kernel.
-    pub kernel: BuiltinKernel,
+    pub kernel: KernelChoice,
     /// The initial distribution.
     pub init: Init,
     /// Total initial number per unit volume.
@@ -341,11 +428,12 @@ impl RunMeta {
         }
     }
 
-    /// The run's kernel, if it has one (the particles have none).
+    /// The run's built-in kernel, if it has one (the particles have none; a
+    /// user kernel is not a built-in one).
     pub fn kernel(&self) -> Option<&BuiltinKernel> {
         match &self.engine {
-            EngineMeta::Ode(m) => Some(&m.parameters.kernel),
-            EngineMeta::Mc(m) => Some(&m.parameters.kernel),
+            EngineMeta::Ode(m) => m.parameters.kernel.builtin(),
+            EngineMeta::Mc(m) => m.parameters.kernel.builtin(),
             EngineMeta::Particles(_) => None,
         }
     }
