@@ -82,8 +82,23 @@ fn analyze_refuses_data_that_cannot_support_a_fit() {
         &["run", "--s-values", "50,100,200", "--out", "three"],
     );
     assert!(o.status.success());
+    // a window without bins: τ is null with its reason, the rest is fitted
+    let o = smolsed(
+        tmp.path(),
+        &["analyze", "three", "--tau-window", "0.5:0.50001"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not trusted: tau"));
+    let e = exponents(&tmp.path().join("three"));
+    assert!(e["tau"].is_null() && e["theta"].as_f64().is_some(), "{e}");
+    assert_eq!(e["tau_trust"]["fitted"], false);
+    assert!(
+        e["tau_trust"]["reasons"][0]
+            .as_str()
+            .unwrap()
+            .contains("usable bins")
+    );
     for (args, needle) in [
-        (vec!["--tau-window", "0.5:0.50001"], "usable bins"),
         (vec!["--tail-window", "2:1"], "tail-window"),
         (vec!["--collapse-window", "x"], "collapse-window"),
     ] {
@@ -110,7 +125,12 @@ fn theory_table_matches_the_closed_forms() {
             3.0
         };
         near(&r, "df", df, 1e-9);
-        near(&r, "df_self_consistent", df, 1e-9);
+        // above ⅔ no d_f ≤ 3 gives ν = 1 (ν ≥ α + ⅓ > 1): none, not 3
+        if a > 2.0 / 3.0 {
+            assert!(r["df_self_consistent"].is_null(), "alpha = {a}: {r}");
+        } else {
+            near(&r, "df_self_consistent", df, 1e-9);
+        }
         near(&r, "mu", (a - 1.0 / df).min(0.0), 1e-12);
         near(&r, "nu", (a + 1.0 / df).max(2.0 / df), 1e-12);
         near(&r, "lambda", a + 1.0 / df, 1e-12);

@@ -39,7 +39,8 @@ fn run_and_scan_directories_get_their_figures() {
     ]);
     ok(&["run", "--out", "ode"]);
     ok(&["mc", "--particles", "50000", "--out", "mc"]);
-    // the default d_f window does not fit a run this small: plot says so
+    // the default d_f window does not fit a run this small: plot draws the
+    // rest, and exponents.json says why d_f is missing (its window a mass)
     ok(&[
         "particles",
         "--monomers",
@@ -49,8 +50,21 @@ fn run_and_scan_directories_get_their_figures() {
         "--out",
         "tiny",
     ]);
-    let o = smolsed(p, &["plot", "tiny"]);
-    assert!(String::from_utf8_lossy(&o.stderr).contains("run smolsed analyze"));
+    ok(&["plot", "tiny"]);
+    assert_figure(&p.join("tiny"), "phi_collapse");
+    assert_figure(&p.join("tiny"), "rg_mass");
+    let e: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(p.join("tiny/exponents.json")).unwrap())
+            .unwrap();
+    assert!(e["df"].is_null(), "{e}");
+    assert_eq!(e["df_trust"]["fitted"], false);
+    assert!(
+        e["df_trust"]["reasons"][0]
+            .as_str()
+            .unwrap()
+            .contains("m ∈ ["),
+        "{e}"
+    );
     ok(&["analyze", "pa", "--df-window", "5:300"]);
     ok(&["plot", "pa", "--with", "ode", "mc"]);
     for name in [

@@ -23,14 +23,19 @@ fn scan_into(dir: &Path, out: &str, extra: &[&str]) -> std::process::Output {
     smolsed(dir, &args)
 }
 
-/// summary.csv without the wall-time column (the last but one, before `note`).
+/// summary.csv without the wall-time column (before `note` and `doubtful`).
 fn summary(dir: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
-    assert!(text.lines().next().unwrap().ends_with(",wall_seconds,note"));
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .ends_with(",wall_seconds,note,doubtful")
+    );
     text.lines()
         .map(|l| {
             let mut cols: Vec<&str> = l.split(',').collect();
-            cols.remove(cols.len() - 2);
+            cols.remove(cols.len() - 3);
             cols.join(",")
         })
         .collect()

@@ -68,7 +68,27 @@ pub fn analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
     Ok(())
 }
 
-fn print(dir: &std::path::Path, a: &Analysis) {
+/// A number for the terminal: `none` for a fit that was not made.
+fn num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.4}")
+    } else {
+        "none".into()
+    }
+}
+
+/// The trust line under a fit: nothing when trusted.
+fn trust_line(t: &smolsed_study::trust::Trust) {
+    if !t.ok {
+        for r in &t.reasons {
+            println!("                ! {r}");
+        }
+    }
+}
+
+/// The analysis on stdout, each fit followed by every reason to doubt it;
+/// one warning line on stderr names the fits that are not trusted.
+pub fn print(dir: &std::path::Path, a: &Analysis) {
     let e = &a.exponents;
     println!(
         "smolsed analyze {} (t = {:.6}, s = {:.4e})",
@@ -77,29 +97,56 @@ fn print(dir: &std::path::Path, a: &Analysis) {
         e.s
     );
     println!(
-        "  tau           {:.4} ± {:.4}   (x in [{:.2e}, {:.2e}], {} bins)",
-        e.tau, e.tau_err, e.tau_window[0], e.tau_window[1], e.tau_bins
+        "  tau           {} ± {}   (x in [{:.2e}, {:.2e}], {} bins)",
+        num(e.tau),
+        num(e.tau_err),
+        e.tau_window[0],
+        e.tau_window[1],
+        e.tau_bins
     );
-    match e.x_max {
-        Some(x) => println!("  small x       bell-shaped, maximum at x = {x:.3e}"),
-        None => println!("  small x       divergent power law"),
+    trust_line(&e.tau_trust);
+    match (e.x_max, e.small_x_shape.as_str()) {
+        (Some(x), _) => println!("  small x       bell-shaped, maximum at x = {x:.3e}"),
+        (None, "power-law") => println!("  small x       divergent power law"),
+        (None, other) => println!("  small x       {other}"),
     }
+    trust_line(&e.small_x_shape_trust);
     println!(
-        "  tail          theta = {:.4} ± {:.4}, delta = {:.4} ± {:.4}   (x in [{}, {}])",
-        e.theta, e.theta_err, e.delta, e.delta_err, e.tail_window[0], e.tail_window[1]
+        "  tail          theta = {} ± {}, delta = {} ± {}   (x in [{}, {}], {} bins)",
+        num(e.theta),
+        num(e.theta_err),
+        num(e.delta),
+        num(e.delta_err),
+        e.tail_window[0],
+        e.tail_window[1],
+        e.tail_bins
     );
+    trust_line(&e.tail_trust);
     println!(
-        "  growth        ds/dt = w s^lambda: lambda = {:.4} ± {:.4}, w = {:.4}",
-        e.lambda_growth, e.lambda_growth_err, e.w
+        "  growth        ds/dt = w s^lambda: lambda = {} ± {}, w = {}   ({} intervals)",
+        num(e.lambda_growth),
+        num(e.lambda_growth_err),
+        num(e.w),
+        e.growth_intervals
     );
+    trust_line(&e.growth_trust);
     println!(
-        "  theory        p_lambda = {:.4}, mu = {:.4}: tau_predicted = {:.4}",
-        e.p_lambda, e.mu, e.tau_predicted
+        "  theory        p_lambda = {}, mu = {:.4}: tau_predicted = {}   (regime {}: {})",
+        num(e.p_lambda),
+        e.mu,
+        num(e.tau_predicted),
+        e.tau_predicted_regime,
+        e.tau_predicted_applies
     );
+    trust_line(&e.tau_predicted_trust);
     println!(
-        "  collapse      rms spread of ln phi = {:.4} over x in [{}, {}] ({} times)",
-        e.collapse_spread, e.collapse_window[0], e.collapse_window[1], e.output_times
+        "  collapse      rms spread of ln phi = {} over x in [{}, {}] ({} times)",
+        num(e.collapse_spread),
+        e.collapse_window[0],
+        e.collapse_window[1],
+        e.output_times
     );
+    trust_line(&e.collapse_trust);
     if let (Some(a), Some(se), Some(n), Some(d)) = (
         e.aspect_ratio,
         e.aspect_ratio_err,
@@ -122,7 +169,20 @@ fn print(dir: &std::path::Path, a: &Analysis) {
             w[1],
             if boot { ", bootstrap" } else { "" }
         );
+    } else if e.df_trust.is_some() {
+        println!("  fractal dim.  d_f = none");
+    }
+    if let Some(t) = &e.df_trust {
+        trust_line(t);
     }
     let written = a.files();
     println!("wrote {} in {}", written.join(", "), dir.display());
+    let doubtful = e.doubtful();
+    if !doubtful.is_empty() {
+        eprintln!(
+            "warning: not trusted: {} (the reasons are listed above and in the *_trust entries of {}/exponents.json)",
+            doubtful.join(", "),
+            dir.display()
+        );
+    }
 }

@@ -18,8 +18,9 @@ pub struct PlotArgs {
 pub fn plot(args: PlotArgs) -> Result<(), StudyError> {
     let names = smolsed_study::figures::plot_dir(&args.dir, &args.with)?;
     println!(
-        "wrote {} figures (PNG, SVG and CSV) in {}: {}",
+        "wrote {} figure{} (PNG, SVG and CSV) in {}: {}",
         names.len(),
+        if names.len() == 1 { "" } else { "s" },
         args.dir.join("figures").display(),
         names.join(", ")
     );

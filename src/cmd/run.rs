@@ -110,6 +110,9 @@ pub fn mc(args: McArgs) -> Result<(), StudyError> {
     let (options, extras) = args.common.with_config(args.options())?;
     let problem = McProblem::resolve(&options)?;
     let (out, force) = args.common.out(&extras);
+    for w in problem.warnings() {
+        eprintln!("warning: {w}");
+    }
     check_out_dir(out.as_deref(), force)?;
     warn_force(out.as_deref(), force);
     let bar = spinner();

@@ -40,12 +40,26 @@ pub fn theory(args: TheoryArgs) -> Result<(), StudyError> {
         "{:>6} {:>7} {:>8} {:>8} {:>8} {:>8} {:>6} {:>16}",
         "alpha", "d_f", "mu", "nu", "lambda", "d_f*", "regime", "small-x shape"
     );
-    for r in rows {
+    let mut unsolved = false;
+    for r in &rows {
+        let star = match r.df_self_consistent {
+            Some(d) => format!("{d:.4}"),
+            None => {
+                unsolved = true;
+                "none".into()
+            }
+        };
         println!(
-            "{:>6.3} {:>7.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>6} {:>16}",
-            r.alpha, r.df, r.mu, r.nu, r.lambda, r.df_self_consistent, r.regime, r.small_x_shape
+            "{:>6.3} {:>7.4} {:>8.4} {:>8.4} {:>8.4} {:>8} {:>6} {:>16}",
+            r.alpha, r.df, r.mu, r.nu, r.lambda, star, r.regime, r.small_x_shape
         );
     }
     println!("d_f* = self-consistent d_f solving nu(alpha, d_f) = 1 (paper eq. 11)");
+    if unsolved {
+        println!(
+            "d_f* = none: for alpha > 2/3, nu >= alpha + 1/3 > 1 for every d_f <= 3, so no d_f solves nu = 1; \
+             d_f = 3 (the default) gels instantly and `smolsed run` needs --max-mass"
+        );
+    }
     Ok(())
 }

@@ -140,12 +140,16 @@ pub struct DfFit {
     pub bootstrap: bool,
 }
 
-fn fit_bins(bins: &[MassBin], window: (f64, f64)) -> Option<(f64, f64, usize)> {
-    let pts: Vec<(f64, f64)> = bins
-        .iter()
+/// `(ln m, ln R_g)` of the bins whose mean mass lies in `window`.
+fn window_points(bins: &[MassBin], window: (f64, f64)) -> Vec<(f64, f64)> {
+    bins.iter()
         .filter(|b| b.ln_m.exp() >= window.0 && b.ln_m.exp() <= window.1)
         .map(|b| (b.ln_m, b.ln_rg))
-        .collect();
+        .collect()
+}
+
+fn fit_bins(bins: &[MassBin], window: (f64, f64)) -> Option<(f64, f64, usize)> {
+    let pts = window_points(bins, window);
     let f = fit_line(&pts)?;
     (f.slope > 0.0).then(|| (1.0 / f.slope, f.slope_err / (f.slope * f.slope), pts.len()))
 }
@@ -160,17 +164,38 @@ pub fn fit_df(
     resamples: usize,
 ) -> Result<DfFit, AnalysisError> {
     let bins = bin_by_mass(records, 2.0);
-    let too_few = |found| AnalysisError::TooFewPoints {
-        what: "fractal dimension fit",
-        found,
-        needed: 3,
-        lo: window.0,
-        hi: window.1,
-    };
-    let (df, err, n) = fit_bins(&bins, window).ok_or(too_few(0))?;
+    let what = "fractal dimension fit";
+    let n = window_points(&bins, window).len();
     if n < 3 {
-        return Err(too_few(n));
+        let data_lo = bins.first().map_or(f64::NAN, |b| b.ln_m.exp());
+        let data_hi = bins.last().map_or(f64::NAN, |b| b.ln_m.exp());
+        if n == 0 && !bins.is_empty() && (window.1 < data_lo || window.0 > data_hi) {
+            return Err(AnalysisError::WindowMissesData {
+                what,
+                axis: "m",
+                lo: window.0,
+                hi: window.1,
+                data_lo,
+                data_hi,
+                hint: " (mean masses of the factor-2 bins of the clusters)",
+            });
+        }
+        return Err(AnalysisError::TooFewPoints {
+            what,
+            axis: "m",
+            found: n,
+            needed: 3,
+            lo: window.0,
+            hi: window.1,
+        });
     }
+    let (df, err, n) = fit_bins(&bins, window).ok_or_else(|| AnalysisError::Degenerate {
+        what,
+        reason: format!(
+            "R_g does not grow with m over m ∈ [{:.3e}, {:.3e}] (a slope ≤ 0 gives no d_f)",
+            window.0, window.1
+        ),
+    })?;
     let mut runs: Vec<usize> = records.iter().map(|r| r.run).collect();
     runs.sort_unstable();
     runs.dedup();

@@ -48,6 +48,7 @@ pub fn fit_tau(points: &[ScalingPoint], window: Window) -> Result<TauFit, Analys
         .collect();
     let too_few = || AnalysisError::TooFewPoints {
         what: "tau fit",
+        axis: "x",
         found: pts.len(),
         needed: 3,
         lo: window.lo,
@@ -113,6 +114,7 @@ pub fn small_x_shape(
     if pts.len() < 3 {
         return Err(AnalysisError::TooFewPoints {
             what: "small-x shape",
+            axis: "x",
             found: pts.len(),
             needed: 3,
             lo: window.lo,
@@ -185,6 +187,7 @@ pub fn fit_tail(points: &[ScalingPoint], window: Window) -> Result<TailFit, Anal
     let n = pts.len();
     let too_few = AnalysisError::TooFewPoints {
         what: "tail fit",
+        axis: "x",
         found: n,
         needed: 4,
         lo: window.lo,
@@ -291,15 +294,33 @@ pub fn collapse_spread(
         }
     }
     if used == 0 {
-        return Err(AnalysisError::TooFewPoints {
+        // where at least two curves overlap: the second-widest low end to
+        // the second-widest high end
+        let mut los: Vec<f64> = curves.iter().filter_map(|c| first_x(c)).collect();
+        let mut his: Vec<f64> = curves.iter().filter_map(|c| last_x(c)).collect();
+        los.sort_by(f64::total_cmp);
+        his.sort_by(|a, b| b.total_cmp(a));
+        return Err(AnalysisError::WindowMissesData {
             what: "collapse spread",
-            found: 0,
-            needed: 1,
+            axis: "x",
             lo: window.lo,
             hi: window.hi,
+            data_lo: los.get(1).copied().unwrap_or(f64::NAN),
+            data_hi: his.get(1).copied().unwrap_or(f64::NAN),
+            hint: " where two outputs overlap: none of the 24 log-spaced points of the window falls there; give a window inside that range",
         });
     }
     Ok(((sum / used as f64).sqrt(), used))
+}
+
+/// The smallest x with φ > 0 of a curve.
+fn first_x(curve: &[ScalingPoint]) -> Option<f64> {
+    curve.iter().find(|p| p.phi > 0.0).map(|p| p.x)
+}
+
+/// The largest x with φ > 0 of a curve.
+fn last_x(curve: &[ScalingPoint]) -> Option<f64> {
+    curve.iter().rev().find(|p| p.phi > 0.0).map(|p| p.x)
 }
 
 /// ln φ at ln x by linear interpolation in (ln x, ln φ); None outside the curve.

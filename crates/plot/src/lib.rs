@@ -201,13 +201,158 @@ where
             draw_in(chart, fig)
         }};
     }
+    // log axes get their own ticks (plotters' start at the first power of
+    // ten inside the range, so a range like 1.5 … 30 shows only 10, 20)
+    let lx = || {
+        (x[0]..x[1])
+            .log_scale()
+            .with_key_points(log_ticks(x[0], x[1]))
+    };
+    let ly = || {
+        (y[0]..y[1])
+            .log_scale()
+            .with_key_points(log_ticks(y[0], y[1]))
+    };
     match (fig.log_x, fig.log_y) {
         (false, false) => go!(x[0]..x[1], y[0]..y[1]),
-        (true, false) => go!((x[0]..x[1]).log_scale(), y[0]..y[1]),
-        (false, true) => go!(x[0]..x[1], (y[0]..y[1]).log_scale()),
-        (true, true) => go!((x[0]..x[1]).log_scale(), (y[0]..y[1]).log_scale()),
+        (true, false) => go!(lx(), y[0]..y[1]),
+        (false, true) => go!(x[0]..x[1], ly()),
+        (true, true) => go!(lx(), ly()),
     }
 }
+
+/// The corner of the plot where the legend covers the fewest drawn points
+/// (lines sampled along their segments), preferring upper right, upper
+/// left, lower left, lower right in that order on a tie.
+fn legend_corner(fig: &Figure) -> SeriesLabelPosition {
+    let (x, y) = fig.extent();
+    let norm = |v: f64, r: [f64; 2], log: bool| {
+        if log {
+            (v.ln() - r[0].ln()) / (r[1].ln() - r[0].ln())
+        } else {
+            (v - r[0]) / (r[1] - r[0])
+        }
+    };
+    // the legend's size as a fraction of the plotting area (900 × 650 less
+    // the label areas and margins): 9 px per character plus the mark, 22 px
+    // per row
+    let chars = fig
+        .series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    let w = ((chars as f64 * 9.0 + 60.0) / 780.0).min(1.0);
+    let h = ((fig.series.len() as f64 * 22.0 + 16.0) / 520.0).min(1.0);
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    for s in &fig.series {
+        let p: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .map(|p| (norm(p[0], x, fig.log_x), norm(p[1], y, fig.log_y)))
+            .collect();
+        pts.extend(&p);
+        if s.mark == Mark::ErrorBars {
+            // the bars' ends
+            for q in s.points.iter().filter(|q| q[2].is_finite()) {
+                for y_end in [q[1] - q[2], q[1] + q[2]] {
+                    if !fig.log_y || y_end > 0.0 {
+                        pts.push((norm(q[0], x, fig.log_x), norm(y_end, y, fig.log_y)));
+                    }
+                }
+            }
+        }
+        if matches!(s.mark, Mark::Line | Mark::Dashed) {
+            for seg in p.windows(2) {
+                pts.extend((1..8).map(|k| {
+                    let f = k as f64 / 8.0;
+                    (
+                        seg[0].0 + f * (seg[1].0 - seg[0].0),
+                        seg[0].1 + f * (seg[1].1 - seg[0].1),
+                    )
+                }));
+            }
+        }
+    }
+    let count = |u0: f64, v0: f64| {
+        pts.iter()
+            .filter(|(u, v)| *u >= u0 && *u <= u0 + w && *v >= v0 && *v <= v0 + h)
+            .count()
+    };
+    let corners = [
+        (SeriesLabelPosition::UpperRight, 1.0 - w, 1.0 - h),
+        (SeriesLabelPosition::UpperLeft, 0.0, 1.0 - h),
+        (SeriesLabelPosition::LowerLeft, 0.0, 0.0),
+        (SeriesLabelPosition::LowerRight, 1.0 - w, 0.0),
+    ];
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (pos, u0, v0) in corners {
+        let n = count(u0, v0);
+        if n < best.0 {
+            best = (n, pos);
+        }
+    }
+    best.1
+}
+
+/// The labelled ticks of a log axis over `[lo, hi]`: powers of ten over
+/// three decades or more (every second one beyond twelve), 1, 2, 5 times
+/// them over one to three, and every integer mantissa under one decade —
+/// so that every log axis has at least two labels and 1 is among them
+/// whenever it lies in the range.
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
+        return Vec::new();
+    }
+    let decades = (hi / lo).log10();
+    let mantissas: &[f64] = if decades >= 3.0 {
+        &[1.0]
+    } else if decades >= 1.0 {
+        &[1.0, 2.0, 5.0]
+    } else {
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
+    };
+    let step = if decades > 12.0 { 2 } else { 1 };
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let mut ticks: Vec<f64> = (k0..=k1)
+        .flat_map(|k| mantissas.iter().map(move |m| m * 10f64.powi(k)))
+        .filter(|&v| v >= lo * (1.0 - 1e-12) && v <= hi * (1.0 + 1e-12))
+        .collect();
+    if step == 2 {
+        ticks.retain(|v| (v.log10().round() as i32).rem_euclid(2) == 0);
+    }
+    if ticks.len() < 2 && decades < 1.0 {
+        // under a factor of two or so: a linear spread of five values
+        let n = 5;
+        ticks = (0..n)
+            .map(|i| {
+                let v = lo + (hi - lo) * (i as f64 + 0.5) / n as f64;
+                let scale = 10f64.powf(v.log10().floor() - 1.0);
+                (v / scale).round() * scale
+            })
+            .collect();
+        ticks.dedup();
+    }
+    ticks
+}
+
+/// `10ᵏ` for a power of ten (its superscript digits), else [`tick`].
+fn power_of_ten(v: f64) -> String {
+    let k = v.log10().round();
+    if v > 0.0 && (v / 10f64.powf(k) - 1.0).abs() < 1e-9 {
+        let digits: String = (k.abs() as u64)
+            .to_string()
+            .chars()
+            .map(|d| SUP[d.to_digit(10).unwrap_or(0) as usize])
+            .collect();
+        format!("10{}{digits}", if k < 0.0 { "⁻" } else { "" })
+    } else {
+        tick(&v)
+    }
+}
+
+/// Superscript digits.
+const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
 
 /// A tick label that reads well on log and linear axes: 3 significant
 /// digits, no trailing zeros, powers of ten beyond 10⁴ or below 10⁻³.
@@ -219,7 +364,6 @@ fn tick(v: &f64) -> String {
     let k = v.abs().log10().floor();
     let mantissa = v / 10f64.powf(k);
     let power = |k: f64| {
-        const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
         let digits: String = (k.abs() as u64)
             .to_string()
             .chars()
@@ -242,17 +386,6 @@ fn tick(v: &f64) -> String {
     }
 }
 
-/// A log axis labels only mantissas 1, 2 and 5, so the labels of a short
-/// log range do not run into each other.
-fn log_tick(v: &f64) -> String {
-    let m = v.abs() / 10f64.powf(v.abs().log10().floor());
-    if [1.0, 2.0, 5.0].iter().any(|k| (m - k).abs() < 1e-6) {
-        tick(v)
-    } else {
-        String::new()
-    }
-}
-
 fn draw_in<'a, DB, X, Y>(
     mut chart: ChartContext<'a, DB, Cartesian2d<X, Y>>,
     fig: &Figure,
@@ -264,10 +397,19 @@ where
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| PlotError::Draw(format!("{e:?}"));
+    // a log axis over three decades or more is labelled in powers of ten
+    // throughout (not 100, 1000, 10⁴ side by side)
+    let (x, y) = fig.extent();
+    let powers = |r: [f64; 2], log: bool| log && (r[1] / r[0]).log10() >= 3.0;
+    let (px, py) = (powers(x, fig.log_x), powers(y, fig.log_y));
+    let x_fmt = move |v: &f64| if px { power_of_ten(*v) } else { tick(v) };
+    let y_fmt = move |v: &f64| if py { power_of_ten(*v) } else { tick(v) };
     chart
         .configure_mesh()
-        .x_label_formatter(if fig.log_x { &log_tick } else { &tick })
-        .y_label_formatter(if fig.log_y { &log_tick } else { &tick })
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .x_max_light_lines(if fig.log_x { 0 } else { 4 })
+        .y_max_light_lines(if fig.log_y { 0 } else { 4 })
         .x_desc(&fig.x_label)
         .y_desc(&fig.y_label)
         .label_style(("sans-serif", 16))
@@ -322,7 +464,7 @@ where
         .label_font(("sans-serif", 16))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(150, 150, 150))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend_corner(fig))
         .draw()
         .map_err(err)?;
     Ok(())
@@ -418,4 +560,37 @@ pub fn cluster_png(rods: &[Rod], size: u32) -> Result<Vec<u8>, PlotError> {
         root.present().map_err(err)?;
     }
     encode_png(&buffer, (size, size))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::log_ticks;
+
+    fn has(t: &[f64], v: f64) -> bool {
+        t.iter().any(|x| (x - v).abs() < 1e-9 * v)
+    }
+
+    /// The ranges that drew too few labels: D ∈ [1.5, 30] (aspect ratio, only
+    /// 10 and 20), t ∈ [2.8, 9] (no label), y ∈ [0.05, 4] (no 1).
+    #[test]
+    fn every_log_axis_gets_labels_and_one_where_it_lies() {
+        let t = log_ticks(1.5, 30.0);
+        assert!(
+            has(&t, 2.0) && has(&t, 5.0) && has(&t, 10.0) && has(&t, 20.0),
+            "{t:?}"
+        );
+        let t = log_ticks(2.8, 9.0);
+        assert!(t.len() >= 3, "{t:?}");
+        let t = log_ticks(0.05, 4.0);
+        assert!(has(&t, 1.0), "{t:?}");
+        let t = log_ticks(1.1, 1.6);
+        assert!(t.len() >= 2, "{t:?}");
+        // many decades: powers of ten, at most a dozen
+        let t = log_ticks(1e-20, 1e3);
+        assert!(
+            t.len() <= 13
+                && t.iter()
+                    .all(|v| (v.log10() - v.log10().round()).abs() < 1e-9)
+        );
+    }
 }

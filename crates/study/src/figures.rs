@@ -45,6 +45,18 @@ fn by_output(rows: Vec<Vec<f64>>) -> Vec<(f64, Vec<Vec<f64>>)> {
     out
 }
 
+/// `2nd`, `3rd`, `11th`, `21st`: the English ordinal of n.
+fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
+}
+
 /// d_f = max[2, 1/(1 − α)], the self-consistent theory (paper eq. 11).
 fn theory_df(alpha: f64) -> f64 {
     (1.0 / (1.0 - alpha)).max(2.0)
@@ -125,8 +137,8 @@ fn phi_figures(dir: &Path, meta: &RunMeta, e: &Exponents) -> Result<Vec<Figure>>
             )
         })
         .collect();
-    if let (Some(tau), Some(w), Some((_, last))) = (Some(e.tau), Some(e.tau_window), outputs.last())
-    {
+    if let (true, w, Some((_, last))) = (e.tau.is_finite(), e.tau_window, outputs.last()) {
+        let tau = e.tau;
         let (lo, hi) = (w[0], w[1]);
         let inside: Vec<&Vec<f64>> = last
             .iter()
@@ -140,7 +152,11 @@ fn phi_figures(dir: &Path, meta: &RunMeta, e: &Exponents) -> Result<Vec<Figure>>
                 / inside.len() as f64;
             let fit = |x: f64| (ln_a - tau * x.ln()).exp();
             series.push(Series::new(
-                format!("x^-τ, τ = {tau:.2} ± {:.2}", e.tau_err),
+                format!(
+                    "power law, τ = {tau:.2} ± {:.2}{}",
+                    e.tau_err,
+                    if e.tau_trust.ok { "" } else { " (doubtful)" }
+                ),
                 Mark::Dashed,
                 vec![[lo, fit(lo), f64::NAN], [hi, fit(hi), f64::NAN]],
             ));
@@ -206,7 +222,11 @@ fn cluster_figures(dir: &Path, meta: &RunMeta, e: &Exponents) -> Result<Vec<Figu
             .map(|r| [r[0], r[1], f64::NAN])
             .collect();
         let mut series = vec![Series::new(
-            format!("clusters (every {stride}th)"),
+            if stride == 1 {
+                "clusters".to_string()
+            } else {
+                format!("clusters (every {} one)", ordinal(stride))
+            },
             Mark::Points,
             cloud,
         )];
@@ -232,14 +252,17 @@ fn cluster_figures(dir: &Path, meta: &RunMeta, e: &Exponents) -> Result<Vec<Figu
             if let Some(a) = meta.alpha() {
                 line(
                     theory_df(a),
-                    format!("theory d_f = {:.2}", theory_df(a)),
+                    format!("theory: fractal dimension {:.2}", theory_df(a)),
                     Mark::Dashed,
                 );
             }
             if let Some(df) = e.df {
                 line(
                     df,
-                    format!("fit d_f = {df:.3} ± {:.3}", e.df_err.unwrap_or(f64::NAN)),
+                    format!(
+                        "fit: fractal dimension {df:.3} ± {:.3}",
+                        e.df_err.unwrap_or(f64::NAN)
+                    ),
                     Mark::Line,
                 );
             }
@@ -247,8 +270,8 @@ fn cluster_figures(dir: &Path, meta: &RunMeta, e: &Exponents) -> Result<Vec<Figu
         figs.push(Figure {
             name: "rg_mass".into(),
             title: format!("Radius of gyration against mass — {}", meta.label()),
-            x_label: "m (total rod length)".into(),
-            y_label: "R_g".into(),
+            x_label: "mass m (total rod length)".into(),
+            y_label: "radius of gyration (rod lengths)".into(),
             log_x: true,
             log_y: true,
             series,
@@ -265,7 +288,7 @@ fn local_df_figure(dir: &Path, meta: &RunMeta) -> Result<Vec<Figure>> {
     if local.is_file() {
         let rows = read_columns(&local, &["m", "df", "df_err"], &[])?;
         let mut series = vec![Series::new(
-            "local d_f = d ln m / d ln R_g",
+            "local, between factor-2 mass bins",
             Mark::ErrorBars,
             rows.iter().map(|r| [r[0], r[1], r[2]]).collect(),
         )];
@@ -281,8 +304,8 @@ fn local_df_figure(dir: &Path, meta: &RunMeta) -> Result<Vec<Figure>> {
         figs.push(Figure {
             name: "local_df".into(),
             title: "Local fractal dimension against mass".into(),
-            x_label: "m".into(),
-            y_label: "d_f".into(),
+            x_label: "mass m (total rod length)".into(),
+            y_label: "fractal dimension".into(),
             log_x: true,
             log_y: false,
             series,
@@ -328,8 +351,8 @@ fn aspect_figure(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
         figs.push(Figure {
             name: "aspect_ratio".into(),
             title: "Projected aspect ratio against maximum dimension".into(),
-            x_label: "D (maximum projected dimension)".into(),
-            y_label: "D_w / D".into(),
+            x_label: "maximum projected dimension D (rod lengths)".into(),
+            y_label: "aspect ratio (width / maximum dimension)".into(),
             log_x: true,
             log_y: false,
             series: aspect,
@@ -346,6 +369,8 @@ fn linear_size_figure(dir: &Path) -> Result<Vec<Figure>> {
     let linear = dir.join("linear_size.csv");
     if linear.is_file() {
         let rows = by_output(read_columns(&linear, &["s", "y", "psi"], &[])?);
+        // ψ below 10⁻⁶ of its peak is round-off and shot noise, not a curve
+        let floor = |r: &[Vec<f64>]| 1e-6 * r.iter().map(|r| r[2]).fold(0.0, f64::max);
         figs.push(Figure {
             name: "linear_size".into(),
             title: "Linear-size distribution, collapsed".into(),
@@ -356,10 +381,14 @@ fn linear_size_figure(dir: &Path) -> Result<Vec<Figure>> {
             series: rows
                 .iter()
                 .map(|(s, r)| {
+                    let f = floor(r);
                     Series::new(
                         format!("s = {s:.0}"),
                         Mark::Line,
-                        r.iter().map(|r| [r[1], r[2], f64::NAN]).collect(),
+                        r.iter()
+                            .filter(|r| r[2] >= f)
+                            .map(|r| [r[1], r[2], f64::NAN])
+                            .collect(),
                     )
                 })
                 .collect(),
@@ -395,15 +424,20 @@ fn engine_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
                         .collect(),
                 ));
             }
+            // each engine's t is in its own unit (README, Files): draw
+            // t over the run's own last output time
             let mom = read_columns(&d.join("moments.csv"), &["t", "s"], &[])?;
+            let t_last = mom.last().map_or(f64::NAN, |r| r[0]);
             growth.push(Series::new(
-                m.label(),
+                format!("{} (t_last = {t_last:.3})", m.label()),
                 if mom.len() < 20 {
                     Mark::ErrorBars
                 } else {
                     Mark::Line
                 },
-                mom.iter().map(|r| [r[0], r[1], f64::NAN]).collect(),
+                mom.iter()
+                    .map(|r| [r[0] / t_last, r[1], f64::NAN])
+                    .collect(),
             ));
         }
         // error bars without errors draw as points: give them zero error
@@ -424,7 +458,7 @@ fn engine_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
         figs.push(Figure {
             name: "engines_growth".into(),
             title: "Growth s(t) of each run".into(),
-            x_label: "t (units of 1/n₀)".into(),
+            x_label: "t / t_last (each engine has its own time unit)".into(),
             y_label: "s = M₂ / M₁".into(),
             log_x: true,
             log_y: true,
@@ -464,7 +498,7 @@ pub fn scan_figures(dir: &Path) -> Result<Vec<Figure>> {
             name: "df_alpha".into(),
             title: "Fractal dimension against α".into(),
             x_label: "α (fall speed ∝ m^α / R_g)".into(),
-            y_label: "d_f".into(),
+            y_label: "fractal dimension".into(),
             log_x: false,
             log_y: false,
             series: vec![
@@ -569,4 +603,22 @@ pub fn plot_dir(dir: &Path, with: &[PathBuf]) -> Result<Vec<String>> {
         }
     }
     Ok(names)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn ordinals_are_english() {
+        let got: Vec<String> = [1, 2, 3, 4, 11, 12, 13, 21, 22, 102, 111]
+            .iter()
+            .map(|&n| super::ordinal(n))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                "1st", "2nd", "3rd", "4th", "11th", "12th", "13th", "21st", "22nd", "102nd",
+                "111th"
+            ]
+        );
+    }
 }

@@ -30,6 +30,7 @@ pub mod problem;
 pub mod run_dir;
 pub mod scan;
 pub mod theory;
+pub mod trust;
 pub mod validate;
 
 pub use engines::{run_mc, run_ode, run_particles};

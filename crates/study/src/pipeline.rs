@@ -4,12 +4,16 @@
 //! and the analysis tables hold).
 
 use crate::error::{Result, usage};
-use crate::run_dir::{RunData, write_atomic, write_json};
+use crate::run_dir::{EngineMeta, RunData, write_atomic, write_json};
+use crate::trust::{
+    COLLAPSE_MIN_POINTS, DF_MIN_BINS, NoiseFloor, SMALL_X_MAX, TAIL_MIN_BINS, TAU_MIN_BINS,
+    TauRegime, Trust, in_window,
+};
 use serde::{Deserialize, Serialize};
 use smolsed_analysis::{
-    AnalysisError, DfFit, Distribution, LocalDf, ScalingPoint, SmallXShape, Window, bin_by_mass,
-    collapse_spread, cumulative_tail, fit_df, fit_growth, fit_tail, fit_tau, linear_size_collapse,
-    local_df, local_slopes, predicted_tau, scaling_moment, small_x_shape,
+    DfFit, Distribution, GrowthFit, LocalDf, ScalingPoint, SmallXShape, TailFit, TauFit, Window,
+    bin_by_mass, collapse_spread, cumulative_tail, fit_df, fit_growth, fit_tail, fit_tau,
+    linear_size_collapse, local_df, local_slopes, predicted_tau, scaling_moment, small_x_shape,
 };
 use std::path::Path;
 
@@ -83,10 +87,17 @@ pub struct Exponents {
     pub tau_window: [f64; 2],
     /// Bins in the window.
     pub tau_bins: usize,
+    /// Whether τ can be trusted, and why not.
+    #[serde(default)]
+    pub tau_trust: Trust,
     /// `power-law` or `bell`.
     pub small_x_shape: String,
     /// Position of the maximum of a bell-shaped φ.
     pub x_max: Option<f64>,
+    /// Whether the shape can be trusted (`small_x_shape` is `unknown` when
+    /// it could not be told).
+    #[serde(default)]
+    pub small_x_shape_trust: Trust,
     /// θ of the tail φ ~ x^−θ e^−δx (paper eq. 14).
     #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub theta: f64,
@@ -101,6 +112,12 @@ pub struct Exponents {
     pub delta_err: f64,
     /// `[lo, hi]` in x.
     pub tail_window: [f64; 2],
+    /// Bins in the tail window.
+    #[serde(default)]
+    pub tail_bins: usize,
+    /// Whether θ and δ can be trusted, and why not.
+    #[serde(default)]
+    pub tail_trust: Trust,
     /// λ of ds/dt = w s^λ from successive outputs.
     #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub lambda_growth: f64,
@@ -110,6 +127,12 @@ pub struct Exponents {
     /// w of the growth law.
     #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub w: f64,
+    /// Intervals between outputs the growth law was fitted over.
+    #[serde(default)]
+    pub growth_intervals: usize,
+    /// Whether λ and w can be trusted, and why not.
+    #[serde(default)]
+    pub growth_trust: Trust,
     /// p_λ = ∫ x^λ φ dx at the last output.
     #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub p_lambda: f64,
@@ -119,6 +142,16 @@ pub struct Exponents {
     /// 2 − p_λ/w (μ = 0) or 2 + p_λ/w (μ < 0), paper §IV.
     #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub tau_predicted: f64,
+    /// The regime of the prediction: `mu=0`, `mu<0`, `nu>1` (gelling, none
+    /// applies) or `mu>0` (outside the theory).
+    #[serde(default)]
+    pub tau_predicted_regime: String,
+    /// Where in x the prediction applies, in words.
+    #[serde(default)]
+    pub tau_predicted_applies: String,
+    /// Whether the prediction can be trusted, and why not.
+    #[serde(default)]
+    pub tau_predicted_trust: Trust,
     /// RMS spread of ln φ between the outputs over `collapse_window`.
     #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub collapse_spread: f64,
@@ -126,6 +159,9 @@ pub struct Exponents {
     pub collapse_window: [f64; 2],
     /// Grid points of x where at least two outputs were compared.
     pub collapse_grid_points: usize,
+    /// Whether the spread can be trusted, and why not.
+    #[serde(default)]
+    pub collapse_trust: Trust,
     /// Outputs in the run.
     pub output_times: usize,
     /// d_f from R_g against m (particles).
@@ -140,6 +176,9 @@ pub struct Exponents {
     pub df_runs: Option<usize>,
     /// Whether `df_err` is a bootstrap over runs.
     pub df_error_is_bootstrap: Option<bool>,
+    /// Whether d_f can be trusted, and why not (particles).
+    #[serde(default)]
+    pub df_trust: Option<Trust>,
     /// d_f used for the linear-size distribution (measured, else the kernel's).
     pub linear_size_df: Option<f64>,
     /// Mean D_w/D of the projections with D ≥ `aspect_ratio_d_min`.
@@ -150,6 +189,35 @@ pub struct Exponents {
     pub aspect_ratio_d_min: Option<f64>,
     /// Projections averaged.
     pub aspect_ratio_clusters: Option<usize>,
+}
+
+impl Exponents {
+    /// Every fit with its trust record, by the key prefix used in
+    /// `exponents.json` (`tau`, `small_x_shape`, `tail`, `growth`,
+    /// `tau_predicted`, `collapse`, `df`).
+    pub fn trusts(&self) -> Vec<(&'static str, &Trust)> {
+        let mut v = vec![
+            ("tau", &self.tau_trust),
+            ("small_x_shape", &self.small_x_shape_trust),
+            ("tail", &self.tail_trust),
+            ("growth", &self.growth_trust),
+            ("tau_predicted", &self.tau_predicted_trust),
+            ("collapse", &self.collapse_trust),
+        ];
+        if let Some(t) = &self.df_trust {
+            v.push(("df", t));
+        }
+        v
+    }
+
+    /// The fits that are not trusted (doubtful or not made), by key prefix.
+    pub fn doubtful(&self) -> Vec<&'static str> {
+        self.trusts()
+            .into_iter()
+            .filter(|(_, t)| !t.ok)
+            .map(|(k, _)| k)
+            .collect()
+    }
 }
 
 /// One output's scaling curve.
@@ -197,10 +265,6 @@ pub struct Analysis {
     pub linear_size: Option<Vec<LinearSize>>,
 }
 
-fn fit_failure(e: AnalysisError) -> crate::StudyError {
-    usage(e.to_string())
-}
-
 /// The scaling curves of every output, with the engine's own moments.
 pub fn curves(run: &RunData) -> Result<(Vec<Distribution>, Vec<Curve>)> {
     let dists = run.distribution.by_output();
@@ -221,109 +285,398 @@ pub fn curves(run: &RunData) -> Result<(Vec<Distribution>, Vec<Curve>)> {
     Ok((dists, curves))
 }
 
-/// Analyses a run: τ, shape, tail, growth law, collapse, and the cluster
-/// geometry when the run has it. A fit the data cannot support is a
-/// usage error naming the fit and its window.
-pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
-    windows.check()?;
-    let (dists, curves) = curves(run)?;
-    if dists.len() < 2 || run.moments.len() < 2 {
-        return Err(usage(format!(
-            "the run has {} output time(s): the analysis needs at least 2 (and 3 for the growth law)",
-            dists.len().min(run.moments.len())
-        )));
-    }
-    let last = curves.last().unwrap();
-    let (t_last, s_last) = (last.t, last.s);
+/// The fit windows in effect at the last output's s (the defaults where
+/// `windows` gives none): `(tau, tail, collapse)`.
+fn resolved_windows(windows: &Windows, s_last: f64) -> (Window, Window, Window) {
     // the paper's x ≤ 10⁻² without the initial masses 1 and 2, widened to a
     // decade of mass when s is too small for that
-    let tau_w = windows.tau.unwrap_or(Window {
+    let tau = windows.tau.unwrap_or(Window {
         lo: 3.0 / s_last,
         hi: 1e-2f64.max(30.0 / s_last),
     });
-    let tail_w = windows.tail.unwrap_or(Window { lo: 1.0, hi: 5.0 });
-    let coll_w = windows.collapse.unwrap_or(Window { lo: 0.1, hi: 3.0 });
+    let tail = windows.tail.unwrap_or(Window { lo: 1.0, hi: 5.0 });
+    let collapse = windows.collapse.unwrap_or(Window { lo: 0.1, hi: 3.0 });
+    (tau, tail, collapse)
+}
 
-    let tau = fit_tau(&last.points, tau_w).map_err(fit_failure)?;
-    let shape = small_x_shape(
-        &last.points,
-        Window {
-            lo: tau_w.lo,
-            hi: 0.1f64.max(tau_w.hi),
-        },
-    )
-    .map_err(fit_failure)?;
-    let tail = fit_tail(&last.points, tail_w).map_err(fit_failure)?;
+/// Refuses a distribution.csv that cannot be the run's: fewer outputs than
+/// moments.csv, or an output whose bins cannot hold the mass M1 of
+/// moments.csv (`Σ m_lo N ≤ M1 ≤ Σ m_hi N` must hold for any masses inside
+/// their bins) — a truncated or damaged file.
+fn check_distribution(run: &RunData, dists: &[Distribution]) -> Result<()> {
+    let m = &run.moments;
+    if dists.len() != m.len() {
+        return Err(usage(format!(
+            "distribution.csv is truncated or malformed: it has {} output time(s), moments.csv {}",
+            dists.len(),
+            m.len()
+        )));
+    }
+    for (k, d) in dists.iter().enumerate() {
+        let lo: f64 = d.bins.iter().map(|b| b.lo.max(0.0) * b.count).sum();
+        let hi: f64 = d.bins.iter().map(|b| b.hi * b.count).sum();
+        let slack = 1e-6 * m.m1[k].abs();
+        if m.m1[k] < lo - slack || m.m1[k] > hi + slack {
+            return Err(usage(format!(
+                "distribution.csv is truncated or malformed: at t = {} its bins hold a mass between {lo:.6e} and {hi:.6e}, but moments.csv has M1 = {:.6e}",
+                d.t, m.m1[k]
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The τ fit over `w` with its trust: enough bins above the noise floor, a
+/// window at small x (above x_m for a bell-shaped φ), τ < 2 where μ = 0
+/// (∫ x φ dx must converge at 0).
+fn tau_part(
+    last: &Curve,
+    m1: f64,
+    w: Window,
+    floor: NoiseFloor,
+    regime: TauRegime,
+    x_max: Option<f64>,
+    defaulted: bool,
+) -> (Option<TauFit>, Trust) {
+    let fit = match fit_tau(&last.points, w) {
+        Ok(f) => f,
+        Err(e) => return (None, Trust::failed(e.to_string())),
+    };
+    let mut reasons = Vec::new();
+    if fit.n < TAU_MIN_BINS {
+        reasons.push(format!(
+            "only {} bins (at least {TAU_MIN_BINS} for a trusted slope)",
+            fit.n
+        ));
+    }
+    let pts = in_window(&last.points, w.lo, w.hi);
+    reasons.extend(floor.doubt(floor.below(&pts, last.s, m1), pts.len()));
+    if w.hi > SMALL_X_MAX {
+        let young = if defaulted {
+            format!(
+                " (the default window, 3/s to 30/s at s = {:.4}: the run ends too early for a small-x window; run to larger s)",
+                last.s
+            )
+        } else {
+            String::new()
+        };
+        reasons.push(format!(
+            "the window reaches x = {:.3}: φ ~ x^-τ is the law of x ≪ 1 (x ≤ {SMALL_X_MAX}){young}",
+            w.hi
+        ));
+    }
+    if let Some(xm) = x_max.filter(|&xm| w.lo < xm) {
+        reasons.push(format!(
+            "the window starts at x = {:.3e}, below the maximum of the bell-shaped φ at x_m = {xm:.3e}: the power law holds for x_m ≪ x ≪ 1",
+            w.lo
+        ));
+    }
+    if regime == TauRegime::MuZero && fit.tau >= 2.0 {
+        reasons.push(format!(
+            "τ = {:.3} ≥ 2 where μ = 0: ∫ x φ dx would diverge at x → 0",
+            fit.tau
+        ));
+    }
+    if !fit.tau_err.is_finite() {
+        reasons.push("no error estimate".into());
+    }
+    (Some(fit), Trust::checked(reasons))
+}
+
+/// The small-x shape over `[τ window's lo, max(0.1, its hi)]` with its trust.
+fn shape_part(last: &Curve, tau_w: Window) -> (Option<SmallXShape>, Trust) {
+    let w = Window {
+        lo: tau_w.lo,
+        hi: 0.1f64.max(tau_w.hi),
+    };
+    match small_x_shape(&last.points, w) {
+        Ok(shape) => {
+            let n = in_window(&last.points, w.lo, w.hi).len();
+            let reasons = (n < TAU_MIN_BINS)
+                .then(|| format!("only {n} bins (at least {TAU_MIN_BINS})"))
+                .into_iter()
+                .collect();
+            (Some(shape), Trust::checked(reasons))
+        }
+        Err(e) => (None, Trust::failed(e.to_string())),
+    }
+}
+
+/// The tail fit over `w` with its trust: enough bins above the noise floor,
+/// a window at large x, δ > 0 (the exponential cut-off of paper eq. 14)
+/// and determined by the data.
+fn tail_part(last: &Curve, m1: f64, w: Window, floor: NoiseFloor) -> (Option<TailFit>, Trust) {
+    let fit = match fit_tail(&last.points, w) {
+        Ok(f) => f,
+        Err(e) => return (None, Trust::failed(e.to_string())),
+    };
+    let mut reasons = Vec::new();
+    if fit.n < TAIL_MIN_BINS {
+        reasons.push(format!(
+            "only {} bins (at least {TAIL_MIN_BINS} for three parameters)",
+            fit.n
+        ));
+    }
+    let pts = in_window(&last.points, w.lo, w.hi);
+    reasons.extend(floor.doubt(floor.below(&pts, last.s, m1), pts.len()));
+    if w.hi <= 1.0 {
+        reasons.push(format!(
+            "the window ends at x = {}: φ ~ x^-θ e^-δx is the law of x ≫ 1",
+            w.hi
+        ));
+    }
+    if fit.delta <= 0.0 {
+        reasons.push(format!(
+            "δ = {:.3} ≤ 0: the tail must be cut off exponentially (δ > 0, paper eq. 14)",
+            fit.delta
+        ));
+    } else if !(fit.delta_err < fit.delta) {
+        reasons.push(format!(
+            "δ = {:.3} ± {:.3}: the data do not determine δ",
+            fit.delta, fit.delta_err
+        ));
+    }
+    if !(fit.theta_err < 1.0) {
+        reasons.push(format!(
+            "θ = {:.3} ± {:.3}: the data do not determine θ",
+            fit.theta, fit.theta_err
+        ));
+    }
+    (Some(fit), Trust::checked(reasons))
+}
+
+/// The growth law from every output's (t, s), with its trust: an error
+/// estimate (three intervals or more) and λ ≤ 1 within its error (the
+/// non-gelling case of paper §IV).
+fn growth_part(run: &RunData) -> (Option<GrowthFit>, Trust) {
     let ts: Vec<(f64, f64)> = (0..run.moments.len())
         .map(|k| (run.moments.t[k], run.moments.s[k]))
         .collect();
-    let growth = fit_growth(&ts).map_err(fit_failure)?;
-    let p_lambda = scaling_moment(&last.points, growth.lambda);
-    let mu = run.meta.mu();
-    let tau_pred = predicted_tau(p_lambda, growth.w, mu);
-    let curve_points: Vec<Vec<ScalingPoint>> = curves.iter().map(|c| c.points.clone()).collect();
-    let (spread, spread_n) = collapse_spread(&curve_points, coll_w).map_err(fit_failure)?;
+    let fit = match fit_growth(&ts) {
+        Ok(f) => f,
+        Err(e) => return (None, Trust::failed(e.to_string())),
+    };
+    let mut reasons = Vec::new();
+    if !fit.lambda_err.is_finite() {
+        reasons.push(format!(
+            "{} intervals between outputs fix λ and w exactly: no error estimate (give 4 outputs or more)",
+            fit.n
+        ));
+    }
+    // λ = 1 is the non-gelling limit (the paper's case sits on it): doubt
+    // only a λ above 1 by more than three standard errors (0.05 without one)
+    let margin = if fit.lambda_err.is_finite() {
+        3.0 * fit.lambda_err
+    } else {
+        0.05
+    };
+    if fit.lambda > 1.0 + margin {
+        reasons.push(format!(
+            "λ = {:.3} > 1: runaway growth, outside the non-gelling scaling theory (λ ≤ 1)",
+            fit.lambda
+        ));
+    }
+    (Some(fit), Trust::checked(reasons))
+}
 
-    let (fractal, local) = match &run.particles {
-        Some(p) => {
-            let (fit, local) = fractal_dimension(&p.clusters.records(), windows.df)?;
-            (Some(fit), Some(local))
-        }
-        None => (None, None),
+/// τ predicted from the growth law (paper §IV), its regime and trust.
+fn predicted_part(
+    run: &RunData,
+    last: &Curve,
+    growth: Option<&GrowthFit>,
+    growth_trust: &Trust,
+    regime: TauRegime,
+) -> (f64, f64, Trust) {
+    let Some(g) = growth else {
+        return (
+            f64::NAN,
+            f64::NAN,
+            Trust::failed("it needs the growth law, which was not fitted"),
+        );
     };
-    let (aspect_table, aspect) = match &run.particles {
-        Some(p) if !p.projections.is_empty() => {
-            let (table, large) = aspect_ratio(&p.projections.d_max, &p.projections.aspect);
-            (Some(table), large)
+    let p_lambda = scaling_moment(&last.points, g.lambda);
+    let tau_pred = predicted_tau(p_lambda, g.w, run.meta.mu());
+    let mut reasons = Vec::new();
+    if matches!(regime, TauRegime::Gelling | TauRegime::MuPositive) {
+        reasons.push(format!("no prediction applies: {}", regime.applies()));
+    }
+    if run.meta.kernel().is_none() {
+        reasons.push("the particle simulation has no kernel: μ = 0 is assumed".into());
+    }
+    if !growth_trust.ok {
+        reasons.push("the growth law it rests on is doubtful".into());
+    }
+    (p_lambda, tau_pred, Trust::checked(reasons))
+}
+
+/// The collapse spread of every output over `w`, with its trust.
+fn collapse_part(curves: &[Curve], w: Window) -> (Option<(f64, usize)>, Trust) {
+    let points: Vec<Vec<ScalingPoint>> = curves.iter().map(|c| c.points.clone()).collect();
+    match collapse_spread(&points, w) {
+        Ok((spread, n)) => {
+            let reasons = (n < COLLAPSE_MIN_POINTS)
+                .then(|| format!("the outputs overlap at only {n} of the 24 points of the window"))
+                .into_iter()
+                .collect();
+            (Some((spread, n)), Trust::checked(reasons))
         }
-        _ => (None, None),
+        Err(e) => (None, Trust::failed(e.to_string())),
+    }
+}
+
+/// What the cluster records and projections of a particle run give: d_f
+/// with its trust, the local d_f, the aspect table and its large-D mean.
+struct Geometry {
+    fractal: Option<DfFit>,
+    df_trust: Option<Trust>,
+    local: Option<Vec<LocalDf>>,
+    aspect_table: Option<Vec<AspectBin>>,
+    aspect: Option<(f64, f64, usize)>,
+}
+
+fn geometry(run: &RunData, window: Option<Window>) -> Geometry {
+    let mut g = Geometry {
+        fractal: None,
+        df_trust: None,
+        local: None,
+        aspect_table: None,
+        aspect: None,
     };
-    // d_f for the linear-size distribution: measured, else the kernel's
-    let size_df = fractal.map(|f| f.df).or_else(|| run.meta.kernel_df());
-    let linear_size = size_df.map(|df| {
-        dists
-            .iter()
-            .map(|d| {
-                let c = linear_size_collapse(d, df);
-                let s = curves.iter().find(|c| c.t == d.t).map_or(f64::NAN, |c| c.s);
-                LinearSize {
-                    t: d.t,
-                    s,
-                    d_star: c.d_star,
-                    m2: c.m2,
-                    points: c.points,
-                }
-            })
-            .collect()
-    });
+    let Some(p) = &run.particles else {
+        return g;
+    };
+    let records = p.clusters.records();
+    g.local = Some(local_df(&bin_by_mass(&records, 2.0)));
+    match fractal_dimension(&records, window) {
+        Ok(fit) => {
+            let mut reasons = Vec::new();
+            if fit.bins < DF_MIN_BINS {
+                reasons.push(format!(
+                    "only {} factor-2 mass bins (at least {DF_MIN_BINS})",
+                    fit.bins
+                ));
+            }
+            if !(1.0..=3.0).contains(&fit.df) {
+                reasons.push(format!(
+                    "d_f = {:.3} outside the physical range 1 ≤ d_f ≤ 3",
+                    fit.df
+                ));
+            }
+            if !(fit.df_err < 0.5) {
+                reasons.push(format!(
+                    "d_f = {:.3} ± {:.3}: the data do not determine d_f",
+                    fit.df, fit.df_err
+                ));
+            }
+            g.fractal = Some(fit);
+            g.df_trust = Some(Trust::checked(reasons));
+        }
+        Err(e) => g.df_trust = Some(Trust::failed(e.to_string())),
+    }
+    if !p.projections.is_empty() {
+        let (table, large) = aspect_ratio(&p.projections.d_max, &p.projections.aspect);
+        g.aspect_table = Some(table);
+        g.aspect = large;
+    }
+    g
+}
+
+/// The collapsed linear-size distribution of every output with d_f `df`.
+fn linear_sizes(dists: &[Distribution], curves: &[Curve], df: f64) -> Vec<LinearSize> {
+    dists
+        .iter()
+        .map(|d| {
+            let c = linear_size_collapse(d, df);
+            let s = curves.iter().find(|c| c.t == d.t).map_or(f64::NAN, |c| c.s);
+            LinearSize {
+                t: d.t,
+                s,
+                d_star: c.d_star,
+                m2: c.m2,
+                points: c.points,
+            }
+        })
+        .collect()
+}
+
+/// Analyses a run: τ, shape, tail, growth law, collapse, and the cluster
+/// geometry when the run has it. Data that cannot be the run's (a
+/// truncated distribution.csv, fewer than two outputs) are a usage error;
+/// a fit the data cannot support is not: its values are NaN (null in
+/// `exponents.json`) and its [`Trust`] says why, beside the fits that
+/// could be made.
+pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
+    windows.check()?;
+    let (dists, curves) = curves(run)?;
+    check_distribution(run, &dists)?;
+    if dists.len() < 2 {
+        return Err(usage(format!(
+            "the run has {} output time(s): the analysis needs at least 2 (and 3 for the growth law)",
+            dists.len()
+        )));
+    }
+    let last = curves.last().unwrap();
+    let m1 = *run.moments.m1.last().unwrap();
+    let (tau_w, tail_w, coll_w) = resolved_windows(windows, last.s);
+    let floor = run.meta.noise_floor();
+    let regime = match &run.meta.engine {
+        EngineMeta::Ode(m) => TauRegime::of(run.meta.mu(), m.kernel.nu),
+        EngineMeta::Mc(m) => TauRegime::of(run.meta.mu(), m.kernel.nu),
+        EngineMeta::Particles(_) => TauRegime::MuZero,
+    };
+
+    let (shape, shape_trust) = shape_part(last, tau_w);
     let x_max = match shape {
-        SmallXShape::Bell { x_max } => Some(x_max),
-        SmallXShape::PowerLaw => None,
+        Some(SmallXShape::Bell { x_max }) => Some(x_max),
+        _ => None,
     };
+    let (tau, tau_trust) = tau_part(last, m1, tau_w, floor, regime, x_max, windows.tau.is_none());
+    let (tail, tail_trust) = tail_part(last, m1, tail_w, floor);
+    let (growth, growth_trust) = growth_part(run);
+    let (p_lambda, tau_pred, pred_trust) =
+        predicted_part(run, last, growth.as_ref(), &growth_trust, regime);
+    let (collapse, collapse_trust) = collapse_part(&curves, coll_w);
+    let geo = geometry(run, windows.df);
+    // d_f for the linear-size distribution: measured, else the kernel's
+    let size_df = geo.fractal.map(|f| f.df).or_else(|| run.meta.kernel_df());
+    let linear_size = size_df.map(|df| linear_sizes(&dists, &curves, df));
+
+    let nan = f64::NAN;
+    let fractal = geo.fractal;
     let exponents = Exponents {
         engine: run.meta.engine_name().into(),
-        t: t_last,
-        s: s_last,
-        tau: tau.tau,
-        tau_err: tau.tau_err,
-        tau_window: [tau.window.lo, tau.window.hi],
-        tau_bins: tau.n,
-        small_x_shape: shape.name().into(),
+        t: last.t,
+        s: last.s,
+        tau: tau.map_or(nan, |f| f.tau),
+        tau_err: tau.map_or(nan, |f| f.tau_err),
+        tau_window: [tau_w.lo, tau_w.hi],
+        tau_bins: tau.map_or(0, |f| f.n),
+        tau_trust,
+        small_x_shape: shape.map_or("unknown", |s| s.name()).into(),
         x_max,
-        theta: tail.theta,
-        theta_err: tail.theta_err,
-        delta: tail.delta,
-        delta_err: tail.delta_err,
-        tail_window: [tail.window.lo, tail.window.hi],
-        lambda_growth: growth.lambda,
-        lambda_growth_err: growth.lambda_err,
-        w: growth.w,
+        small_x_shape_trust: shape_trust,
+        theta: tail.map_or(nan, |f| f.theta),
+        theta_err: tail.map_or(nan, |f| f.theta_err),
+        delta: tail.map_or(nan, |f| f.delta),
+        delta_err: tail.map_or(nan, |f| f.delta_err),
+        tail_window: [tail_w.lo, tail_w.hi],
+        tail_bins: tail.map_or(0, |f| f.n),
+        tail_trust,
+        lambda_growth: growth.map_or(nan, |g| g.lambda),
+        lambda_growth_err: growth.map_or(nan, |g| g.lambda_err),
+        w: growth.map_or(nan, |g| g.w),
+        growth_intervals: growth.map_or(0, |g| g.n),
+        growth_trust,
         p_lambda,
-        mu,
+        mu: run.meta.mu(),
         tau_predicted: tau_pred,
-        collapse_spread: spread,
+        tau_predicted_regime: regime.name().into(),
+        tau_predicted_applies: regime.applies().into(),
+        tau_predicted_trust: pred_trust,
+        collapse_spread: collapse.map_or(nan, |c| c.0),
         collapse_window: [coll_w.lo, coll_w.hi],
-        collapse_grid_points: spread_n,
+        collapse_grid_points: collapse.map_or(0, |c| c.1),
+        collapse_trust,
         output_times: curves.len(),
         df: fractal.map(|f| f.df),
         df_err: fractal.map(|f| f.df_err),
@@ -331,35 +684,34 @@ pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
         df_bins: fractal.map(|f| f.bins),
         df_runs: fractal.map(|f| f.runs),
         df_error_is_bootstrap: fractal.map(|f| f.bootstrap),
+        df_trust: geo.df_trust,
         linear_size_df: size_df,
-        aspect_ratio: aspect.map(|a| a.0),
-        aspect_ratio_err: aspect.map(|a| a.1),
-        aspect_ratio_d_min: aspect.map(|_| ASPECT_D_MIN),
-        aspect_ratio_clusters: aspect.map(|a| a.2),
+        aspect_ratio: geo.aspect.map(|a| a.0),
+        aspect_ratio_err: geo.aspect.map(|a| a.1),
+        aspect_ratio_d_min: geo.aspect.map(|_| ASPECT_D_MIN),
+        aspect_ratio_clusters: geo.aspect.map(|a| a.2),
     };
     Ok(Analysis {
         exponents,
         curves,
-        local_df: local,
-        aspect: aspect_table,
+        local_df: geo.local,
+        aspect: geo.aspect_table,
         linear_size,
     })
 }
 
 /// d_f fitted over `window` (default 10 to a tenth of the largest mass)
-/// with bootstrap errors over runs, and the local d_f in factor-2 bins.
+/// with bootstrap errors over runs.
 fn fractal_dimension(
     records: &[smolsed_analysis::ClusterRecord],
     window: Option<Window>,
-) -> Result<(DfFit, Vec<LocalDf>)> {
+) -> std::result::Result<DfFit, String> {
     let m_max = records.iter().map(|r| r.mass).fold(0.0, f64::max);
     let w = window.unwrap_or(Window {
         lo: 10.0,
         hi: (m_max / 10.0).max(20.0),
     });
-    let fit = fit_df(records, (w.lo, w.hi), DF_RESAMPLES).map_err(fit_failure)?;
-    let local = local_df(&bin_by_mass(records, 2.0));
-    Ok((fit, local))
+    fit_df(records, (w.lo, w.hi), DF_RESAMPLES).map_err(|e| e.to_string())
 }
 
 /// D_w/D in factor-2 bins of D, and the large-D mean `(mean, se, n)` over
@@ -486,4 +838,73 @@ pub fn analyze_dir(dir: &Path, windows: &Windows) -> Result<Analysis> {
     let a = analyze(&run, windows).map_err(|e| e.context(dir.display()))?;
     a.write(dir)?;
     Ok(a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// φ(x) = x^−θ e^−δx at 40 log-spaced bins over x ∈ [0.5, 8].
+    fn curve(theta: f64, delta: f64) -> Curve {
+        let edges: Vec<f64> = (0..=40)
+            .map(|k| 0.5 * 16f64.powf(k as f64 / 40.0))
+            .collect();
+        let points = edges
+            .windows(2)
+            .map(|e| {
+                let x = 0.5 * (e[0] + e[1]);
+                ScalingPoint {
+                    x,
+                    phi: x.powf(-theta) * (-delta * x).exp(),
+                    x_lo: e[0],
+                    dx: e[1] - e[0],
+                }
+            })
+            .collect();
+        Curve {
+            t: 1.0,
+            s: 100.0,
+            points,
+        }
+    }
+
+    const NO_FLOOR: NoiseFloor = NoiseFloor {
+        count: 0.0,
+        what: "none",
+    };
+
+    #[test]
+    fn a_tail_without_a_cut_off_is_doubted() {
+        let w = Window { lo: 1.0, hi: 5.0 };
+        let (fit, trust) = tail_part(&curve(1.5, 0.5), 1.0, w, NO_FLOOR);
+        assert!((fit.unwrap().delta - 0.5).abs() < 0.02);
+        assert!(trust.ok, "{trust:?}");
+        // δ = −0.74, as in a particle scan's summary.csv
+        let (fit, trust) = tail_part(&curve(1.5, -0.74), 1.0, w, NO_FLOOR);
+        assert!((fit.unwrap().delta + 0.74).abs() < 0.02);
+        assert!(!trust.ok && trust.fitted);
+        assert!(trust.reasons[0].contains("δ = -0.740 ≤ 0"), "{trust:?}");
+    }
+
+    #[test]
+    fn bins_below_the_noise_floor_are_doubted() {
+        let c = curve(1.5, 0.5);
+        let w = Window { lo: 1.0, hi: 5.0 };
+        // count = φ M1 Δx / s: with M1 = 1, s = 100 every bin lies below 1
+        let floor = NoiseFloor {
+            count: 1.0,
+            what: "atol",
+        };
+        let (_, trust) = tail_part(&c, 1.0, w, floor);
+        assert!(!trust.ok);
+        assert!(trust.reasons.iter().any(|r| r.contains("noise floor")));
+    }
+
+    #[test]
+    fn the_regime_of_the_prediction_follows_mu_and_nu() {
+        assert_eq!(TauRegime::of(0.0, 1.0), TauRegime::MuZero);
+        assert_eq!(TauRegime::of(-0.1, 1.0), TauRegime::MuNegative);
+        assert_eq!(TauRegime::of(0.0, 1.33), TauRegime::Gelling);
+        assert_eq!(TauRegime::of(1.0, 1.0), TauRegime::MuPositive);
+    }
 }

@@ -347,7 +347,8 @@ impl KernelSetup {
         }
     }
 
-    /// Physics caveats that make numbers grid-dependent: with ν > 1 the
+    /// Physics caveats that make numbers grid-dependent (the MC's: its
+    /// particle count): with ν > 1 the
     /// mean-field equations gel instantly (Van Dongen & Ernst 1987).
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
@@ -368,6 +369,23 @@ impl KernelSetup {
         }
         w
     }
+}
+
+/// Why a diffsed kernel gels instantly (ν = max(α + 1/d_f, 2/d_f) > 1,
+/// Van Dongen 1987), or `None`: the one rule every engine with a kernel
+/// applies — both warn (stderr and run.json); an ODE run on a growing grid
+/// that then loses mass to ever larger clusters stops with a message naming
+/// `--max-mass`, and the Monte Carlo's finite N plays that cap's role.
+pub fn instant_gelation(kernel: &BuiltinKernel) -> Option<String> {
+    let BuiltinKernel::Diffsed { alpha, df } = *kernel else {
+        return None;
+    };
+    let nu = kernel.nu();
+    (nu > 1.0).then(|| {
+        format!(
+            "alpha = {alpha}, d_f = {df:.4} give nu = max(alpha + 1/d_f, 2/d_f) = {nu:.4} > 1: the mean-field equations gel instantly (Van Dongen 1987)"
+        )
+    })
 }
 
 /// A validated problem of the rate equations: every parameter after
@@ -498,6 +516,21 @@ impl McProblem {
             .iter()
             .map(|&(m, f)| (m as u64, f))
             .collect()
+    }
+
+    /// The kernel's caveats, and for an instantly gelling kernel (ν > 1)
+    /// what stands in for the ODE's `--max-mass`: the total mass of a run,
+    /// so the results depend on N.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = self.setup.warnings();
+        if instant_gelation(&self.setup.kernel).is_some() {
+            w.push(format!(
+                "in the Monte Carlo the largest mass is the total mass of a run, {} (N = {}): it plays the role of the ODE's --max-mass, and the results depend on N",
+                self.total_mass(),
+                self.particles
+            ));
+        }
+        w
     }
 
     /// Total mass of one run, N × the mean initial mass.

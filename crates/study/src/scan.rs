@@ -130,10 +130,14 @@ pub struct Row {
     /// Why the point has no results (it cannot evolve), empty otherwise.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub note: String,
+    /// The fits of the point's analysis that are not trusted, `;`-separated
+    /// (`tail;tau_predicted`; the reasons are in its exponents.json).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub doubtful: String,
 }
 
 /// The columns of `summary.csv`, in order.
-pub const SUMMARY_HEADER: &str = "point,alpha,df,df_err,bins_per_decade,tau,tau_err,small_x_shape,theta,delta,lambda_growth,tau_predicted,collapse_spread,aspect_ratio,aspect_ratio_err,wall_seconds,note";
+pub const SUMMARY_HEADER: &str = "point,alpha,df,df_err,bins_per_decade,tau,tau_err,small_x_shape,theta,delta,lambda_growth,tau_predicted,collapse_spread,aspect_ratio,aspect_ratio_err,wall_seconds,note,doubtful";
 
 impl Scan {
     /// A scan of `engine` over the given axes; the options must not set α,
@@ -367,7 +371,11 @@ pub fn run_scan(scan: &Scan, dir: &Path, ctl: &ScanControl) -> Result<ScanOutcom
 /// same speed): such a point is recorded with its reason, not failed.
 fn cannot_evolve(e: &StudyError) -> Option<String> {
     let m = e.to_string();
-    (m.contains("the collision rate is zero") || m.contains("falls at the same speed")).then_some(m)
+    // an instantly gelling kernel without a cap has no meaningful ODE run
+    (m.contains("the collision rate is zero")
+        || m.contains("falls at the same speed")
+        || m.contains("gel instantly"))
+    .then_some(m)
 }
 
 /// Runs (or skips, or resumes) one point and analyses it.
@@ -421,18 +429,19 @@ fn run_point(scan: &Scan, p: &Point, root: &Path, ctl: &ScanControl) -> Result<R
         df,
         df_err,
         bins_per_decade: p.bins.or(bins),
-        tau: Some(e.tau),
-        tau_err: Some(e.tau_err),
+        tau: finite(e.tau),
+        tau_err: finite(e.tau_err),
         small_x_shape: Some(e.small_x_shape.clone()),
-        theta: Some(e.theta),
-        delta: Some(e.delta),
-        lambda_growth: Some(e.lambda_growth),
-        tau_predicted: Some(e.tau_predicted),
-        collapse_spread: Some(e.collapse_spread),
+        theta: finite(e.theta),
+        delta: finite(e.delta),
+        lambda_growth: finite(e.lambda_growth),
+        tau_predicted: finite(e.tau_predicted),
+        collapse_spread: finite(e.collapse_spread),
         aspect_ratio: e.aspect_ratio,
         aspect_ratio_err: e.aspect_ratio_err,
         wall_seconds: started.elapsed().as_secs_f64(),
         note,
+        doubtful: e.doubtful().join(";"),
     };
     write_json_ordered(&dir, "point.json", &row)?;
     Ok(row)
@@ -468,6 +477,7 @@ fn skipped_row(
         aspect_ratio_err: None,
         wall_seconds: started.elapsed().as_secs_f64(),
         note: format!("cannot evolve: {reason}"),
+        doubtful: String::new(),
     }
 }
 
@@ -545,6 +555,11 @@ fn run_engine(
     }
 }
 
+/// A fitted number, `None` (an empty cell) for a fit that was not made.
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
 /// Writes `summary.csv`: the rows in scan order.
 pub fn write_summary(dir: &Path, order: &[String], rows: &[Row]) -> Result<()> {
     let mut sorted: Vec<&Row> = rows.iter().collect();
@@ -560,7 +575,7 @@ pub fn write_summary(dir: &Path, order: &[String], rows: &[Row]) -> Result<()> {
             };
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3},{note}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3},{note},{}",
                 r.point,
                 r.alpha,
                 opt(r.df),
@@ -576,7 +591,8 @@ pub fn write_summary(dir: &Path, order: &[String], rows: &[Row]) -> Result<()> {
                 opt(r.collapse_spread),
                 opt(r.aspect_ratio),
                 opt(r.aspect_ratio_err),
-                r.wall_seconds
+                r.wall_seconds,
+                r.doubtful
             )?;
         }
         Ok(())

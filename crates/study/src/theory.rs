@@ -33,8 +33,10 @@ pub struct TheoryRow {
     pub nu: f64,
     /// λ = α + 1/d_f.
     pub lambda: f64,
-    /// The d_f that solves ν(α, d_f) = 1 (eq. 11), found numerically.
-    pub df_self_consistent: f64,
+    /// The d_f in (1, 3] that solves ν(α, d_f) = 1 (eq. 11), found
+    /// numerically; `None` (null) for α > ⅔, where ν ≥ α + ⅓ > 1 for every
+    /// d_f ≤ 3 and no d_f solves it (the paper then takes d_f = 3).
+    pub df_self_consistent: Option<f64>,
     /// `nu<1`, `nu=1` or `nu>1`.
     pub regime: String,
     /// The small-x shape the theory expects: `bell`, `power-law` or
@@ -63,7 +65,11 @@ pub fn theory_row(alpha: f64, df: Option<f64>) -> Result<TheoryRow> {
         mu: e.mu,
         nu: e.nu,
         lambda: e.lambda,
-        df_self_consistent: self_consistent_df(alpha),
+        df_self_consistent: {
+            let d = self_consistent_df(alpha);
+            // 3 is returned when even d_f = 3 leaves ν > 1: no solution
+            (diffsed_exponents(alpha, d).nu <= 1.0 + 1e-9).then_some(d)
+        },
         regime: regime.into(),
         small_x_shape: expected_shape(&e).into(),
         numerical: Numerical {

@@ -89,6 +89,7 @@ pub fn run_mc(
         stop_reason: ensemble.stop_reason,
         outputs: ensemble.outputs.len(),
         message,
+        warnings: problem.warnings(),
     };
     Ok(RunData {
         meta: RunMeta::new(command_line, EngineMeta::Mc(meta)),

@@ -235,6 +235,9 @@ pub struct McMeta {
     pub outputs: usize,
     /// Why fewer outputs than asked were written, if so.
     pub message: Option<String>,
+    /// Physics caveats (instant gelation: the results depend on N).
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 /// The particle simulation's `kernel` entry: no kernel, its α.
@@ -378,6 +381,24 @@ impl RunMeta {
             }
             Some(BuiltinKernel::Product) => 1.0,
             _ => 0.0,
+        }
+    }
+
+    /// The count per unit volume below which a bin of this run is noise
+    /// (see [`NoiseFloor`](crate::trust::NoiseFloor)): the ODE's `atol`, or
+    /// 10 clusters over all runs, 10/(V·R), for the stochastic engines.
+    pub fn noise_floor(&self) -> crate::trust::NoiseFloor {
+        let clusters = |volume: f64, runs: usize| crate::trust::NoiseFloor {
+            count: crate::trust::MIN_CLUSTERS_PER_BIN / (volume * runs.max(1) as f64),
+            what: "10 clusters over all runs",
+        };
+        match &self.engine {
+            EngineMeta::Ode(m) => crate::trust::NoiseFloor {
+                count: m.parameters.solver.atol,
+                what: "atol",
+            },
+            EngineMeta::Mc(m) => clusters(m.parameters.volume, m.parameters.runs),
+            EngineMeta::Particles(p) => clusters(p.parameters.volume, p.parameters.runs),
         }
     }
 
