@@ -430,13 +430,13 @@ fn tail_part(last: &Curve, m1: f64, w: Window, floor: NoiseFloor) -> (Option<Tai
             "δ = {:.3} ≤ 0: the tail must be cut off exponentially (δ > 0, paper eq. 14)",
             fit.delta
         ));
-    } else if !(fit.delta_err < fit.delta) {
+    } else if fit.delta_err.is_nan() || fit.delta_err >= fit.delta {
         reasons.push(format!(
             "δ = {:.3} ± {:.3}: the data do not determine δ",
             fit.delta, fit.delta_err
         ));
     }
-    if !(fit.theta_err < 1.0) {
+    if fit.theta_err.is_nan() || fit.theta_err >= 1.0 {
         reasons.push(format!(
             "θ = {:.3} ± {:.3}: the data do not determine θ",
             fit.theta, fit.theta_err
@@ -562,7 +562,7 @@ fn geometry(run: &RunData, window: Option<Window>) -> Geometry {
                     fit.df
                 ));
             }
-            if !(fit.df_err < 0.5) {
+            if fit.df_err.is_nan() || fit.df_err >= 0.5 {
                 reasons.push(format!(
                     "d_f = {:.3} ± {:.3}: the data do not determine d_f",
                     fit.df, fit.df_err
