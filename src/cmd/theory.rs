@@ -58,7 +58,7 @@ pub fn theory(args: TheoryArgs) -> Result<(), StudyError> {
     if unsolved {
         println!(
             "d_f* = none: for alpha > 2/3, nu >= alpha + 1/3 > 1 for every d_f <= 3, so no d_f solves nu = 1; \
-             d_f = 3 (the default) gels instantly and `smolsed run` needs --max-mass"
+             d_f = 3 (the default) gels instantly, and a run that loses its mass off the grid needs --max-mass"
         );
     }
     Ok(())

@@ -63,14 +63,14 @@ fn theory_df(alpha: f64) -> f64 {
 }
 
 /// Runs `smolsed analyze` with its default windows on a directory that has
-/// not been analysed.
+/// no analysis of its run (a fit that cannot be made is not an error; data
+/// that cannot be the run's are).
 fn analyse_first(dir: &Path) -> Result<()> {
     crate::analyze_dir(dir, &crate::Windows::default())
         .map(|_| ())
         .map_err(|e| {
             usage(format!(
-                "{} has no analysis and the default windows do not fit it (run smolsed analyze {} with other windows first): {e}",
-                dir.display(),
+                "{} has no analysis of its run and cannot be analysed: {e}",
                 dir.display()
             ))
         })

@@ -498,7 +498,10 @@ fn predicted_part(
     let tau_pred = predicted_tau(p_lambda, g.w, run.meta.mu());
     let mut reasons = Vec::new();
     if matches!(regime, TauRegime::Gelling | TauRegime::MuPositive) {
-        reasons.push(format!("no prediction applies: {}", regime.applies()));
+        reasons.push(format!(
+            "no prediction applies: {}",
+            regime.applies().trim_start_matches("none: ")
+        ));
     }
     if run.meta.kernel().is_none() {
         reasons.push("the particle simulation has no kernel: μ = 0 is assumed".into());
