@@ -14,8 +14,11 @@ fn csv(path: &Path) -> Vec<Vec<f64>> {
 }
 
 /// ODE and MC for diffsed (α = 0.55 and 0.45, self-consistent d_f, rods):
-/// M0, M2, s(t) and the binned distribution agree within the MC's standard
-/// errors up to s = 10³.
+/// t(s), M0 and the binned distribution agree within the MC's standard
+/// errors up to s = 10³. With 10⁵ clusters × 8 runs the SE of t is 0.45% at
+/// s = 20, so |z| < 4 lets through at most 1.8% in t there (a kernel off by
+/// 2.7% fails with 97% probability); the quick validation's ode-vs-mc case,
+/// with 2·10⁵ × 8, is the 2% detector.
 #[test]
 fn ode_and_mc_agree_for_diffsed() {
     let tmp = tempfile::tempdir().unwrap();
@@ -44,11 +47,14 @@ fn ode_and_mc_agree_for_diffsed() {
                 "α={alpha} s={}: z(t) = {z_t:.2}, z(M0) = {z_m0:.2}",
                 o[4]
             );
-            // M2 = s·M1 at equal s: the MC overshoots the target by one event
-            let z_m2 = (o[3] - m[3]) / m[7].max(1e-12 * o[3]);
+            // M2 = s·M1 at equal s is fixed by the output, not a test; the
+            // conservation of mass is: the same M1 in both engines, in every run
             assert!(
-                z_m2.abs() < 4.0 || (o[3] / m[3] - 1.0).abs() < 1e-3,
-                "α={alpha}: z(M2) = {z_m2:.2}"
+                (o[2] / m[2] - 1.0).abs() < 1e-9 && m[6] <= 1e-12 * m[2],
+                "M1: ODE {}, MC {} ± {}",
+                o[2],
+                m[2],
+                m[6]
             );
         }
         let d_ode = csv(&tmp.path().join(&ode).join("distribution.csv"));

@@ -117,8 +117,11 @@ fn a_run_stopped_by_its_time_limit_resumes_to_the_same_bytes() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!tmp.path().join("straight/checkpoint").exists());
 
+    // a limit already past at the run's first look at the clock (after
+    // 2¹⁴ proposals, far fewer than the run needs), whatever the machine's
+    // speed: every run stops there with a checkpoint
     let mut stopped = RESUMABLE.to_vec();
-    stopped.extend(["5", "--out", "stopped", "--time-limit", "0.3"]);
+    stopped.extend(["5", "--out", "stopped", "--time-limit", "1e-6"]);
     let o = smolsed_with_threads(tmp.path(), &stopped, Some("2"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{err}");
@@ -159,12 +162,23 @@ fn sigterm_writes_a_checkpoint_and_the_resumed_run_matches() {
         .stdout(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    // wait until the run is under way (its checkpoint directory exists)
+    // wait until the run is under way (its checkpoint directory exists),
+    // at most a minute, and signal it at once: the stop handler is
+    // installed before the plan is written, and the run takes far longer
+    // than the wait for the signal
     let plan = tmp.path().join("signalled/checkpoint/plan.json");
+    let mut child = child;
+    let waited = std::time::Instant::now();
     while !plan.exists() {
-        std::thread::sleep(std::time::Duration::from_millis(20));
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the run ended ({status}) before it wrote its plan");
+        }
+        if waited.elapsed() > std::time::Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("no plan.json after 60 s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    std::thread::sleep(std::time::Duration::from_millis(300));
     let kill = std::process::Command::new("kill")
         .args(["-TERM", &child.id().to_string()])
         .status()

@@ -80,6 +80,54 @@ fn three_shards_merged_equal_the_whole_scan() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("different scan"), "{err}");
+    assert!(!tmp.path().join("mixed").exists());
+
+    // the other refusals, each one line, nothing written: a scan that was
+    // not split, a shard given twice, a point not finished in its shard,
+    // a damaged point.json
+    copy_dir(&tmp.path().join("shard1"), &tmp.path().join("unfinished"));
+    let point = std::fs::read_dir(tmp.path().join("unfinished"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.join("point.json").is_file())
+        .expect("shard 1 has a point");
+    std::fs::remove_file(point.join("point.json")).unwrap();
+    copy_dir(&tmp.path().join("shard1"), &tmp.path().join("damaged"));
+    let name = point.file_name().unwrap();
+    std::fs::write(
+        tmp.path().join("damaged").join(name).join("point.json"),
+        "{ \"alpha\": ",
+    )
+    .unwrap();
+    for (shards, needle) in [
+        (["whole", "shard1", "shard2"], "not a shard"),
+        (["shard0", "shard1", "shard1"], "given twice"),
+        (["shard0", "unfinished", "shard2"], "not complete"),
+        (["shard0", "damaged", "shard2"], "damaged"),
+    ] {
+        let mut args = vec!["merge"];
+        args.extend(shards);
+        args.extend(["--out", "refused"]);
+        let o = smolsed(tmp.path(), &args);
+        common::assert_one_line_refusal(&o, needle, &shards);
+        assert!(
+            !tmp.path().join("refused").exists(),
+            "{shards:?} wrote output"
+        );
+    }
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        let dest = to.join(p.file_name().unwrap());
+        if p.is_dir() {
+            copy_dir(&p, &dest);
+        } else {
+            std::fs::copy(&p, &dest).unwrap();
+        }
+    }
 }
 
 #[test]

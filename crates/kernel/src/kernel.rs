@@ -229,6 +229,13 @@ mod tests {
     }
 
     proptest! {
+        // a fixed seed: every run draws the same cases (a failure is
+        // written to proptest-regressions/, to be committed)
+        #![proptest_config(ProptestConfig {
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_4e41),
+            ..ProptestConfig::default()
+        })]
+
         #[test]
         fn bounds_bound_the_kernels(
             x0 in 1.0f64..1e4, dx in 0.0f64..1e4, y0 in 1.0f64..1e4, dy in 0.0f64..1e4,

@@ -79,21 +79,22 @@ fn hybrid(b: u64) -> GridSpec {
     }
 }
 
-/// The accuracy targets of the solver issue on the default hybrid grid
-/// layout (K = 16): sum kernel M2 at s = 10⁴ within 1% (B = 20) and 0.3%
-/// (B = 40); constant kernel at 100× mean growth within 0.2% (B = 20);
-/// product kernel at t = 0.8/n0 within 1.5% (B = 20). M0 is exact for these
-/// kernels in a number-conserving scheme, so it must sit at integrator
-/// tolerance.
+/// The default hybrid grid layout (K = 16) against the exact solutions,
+/// with bounds at 5× the measured M2 errors (rtol 1e-7): sum kernel at
+/// s = 10⁴ −3.0·10⁻⁴ (B = 20) and +1.2·10⁻⁴ (B = 40); constant kernel at
+/// 100× mean growth −4.1·10⁻⁶; product kernel at t = 0.8/n0 +7.3·10⁻⁵ (the
+/// solver issue's targets were 1%, 0.3%, 0.2% and 1.5%). M0 is exact for
+/// these kernels in a number-conserving scheme: measured ≤ 1.3·10⁻¹⁰,
+/// bound 10⁻⁹.
 #[test]
 fn hybrid_grid_meets_accuracy_targets() {
     let rtol = 1e-7;
     // (model, B, outputs, M2 bound)
     let cases = [
-        (Exact::Sum, 20, Outputs::SValues(vec![1e4]), 0.01),
-        (Exact::Sum, 40, Outputs::SValues(vec![1e4]), 0.003),
-        (Exact::Constant, 20, Outputs::Times(vec![198.0]), 0.002),
-        (Exact::Product, 20, Outputs::Times(vec![0.8]), 0.015),
+        (Exact::Sum, 20, Outputs::SValues(vec![1e4]), 1.5e-3),
+        (Exact::Sum, 40, Outputs::SValues(vec![1e4]), 6e-4),
+        (Exact::Constant, 20, Outputs::Times(vec![198.0]), 2e-5),
+        (Exact::Product, 20, Outputs::Times(vec![0.8]), 3.7e-4),
     ];
     for (exact, b, outputs, bound) in cases {
         let sol = run(
@@ -108,14 +109,12 @@ fn hybrid_grid_meets_accuracy_targets() {
         );
         assert!(sol.max_mass_drift <= 1e-10);
         for (t, e0, e2) in moment_errors(&sol, exact, 1.0) {
+            eprintln!("{exact:?} B={b} t={t}: M0 {e0:+.2e}, M2 {e2:+.2e}");
             assert!(
                 e2.abs() <= bound,
                 "{exact:?} B={b} t={t}: M2 error {e2:.3e} > {bound}"
             );
-            assert!(
-                e0.abs() <= 100.0 * rtol,
-                "{exact:?} B={b} t={t}: M0 error {e0:.3e}"
-            );
+            assert!(e0.abs() <= 1e-9, "{exact:?} B={b} t={t}: M0 error {e0:.3e}");
         }
     }
 }

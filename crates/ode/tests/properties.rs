@@ -49,7 +49,14 @@ fn random_state(sys: &Sectional, seed: &[f64]) -> Vec<f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    // a fixed seed: every run draws the same 24 cases, so a pass or a
+    // failure does not depend on the run (a failure is written to
+    // proptest-regressions/ beside this file, to be committed)
+    #![proptest_config(ProptestConfig {
+        cases: 24,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_0de5),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn jacobian_matches_finite_differences(

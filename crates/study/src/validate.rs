@@ -49,6 +49,37 @@ pub struct Verdict {
     pub tolerance: String,
     /// `None`: reported, not judged (no independent reference).
     pub pass: Option<bool>,
+    /// `None`: the claim is expected to hold at the size it was run, and
+    /// `smolsed validate` fails if it does not. `Some(why)`: a claim known
+    /// not to hold at this size (measured, with the reason), still judged
+    /// and shown, but not counted against the run unless `--strict`.
+    pub known_fail: Option<String>,
+}
+
+impl Verdict {
+    /// Marks the claim as known not to hold (at this size), with why.
+    fn known_fail(mut self, why: impl Into<String>) -> Self {
+        self.known_fail = Some(why.into());
+        self
+    }
+
+    /// Marks the claim known not to hold when `cond`.
+    fn known_fail_if(self, cond: bool, why: impl Into<String>) -> Self {
+        if cond { self.known_fail(why) } else { self }
+    }
+
+    /// A judged claim that failed although it was expected to hold (with
+    /// `strict`, any judged claim that failed).
+    pub fn is_failure(&self, strict: bool) -> bool {
+        self.pass == Some(false) && (strict || self.known_fail.is_none())
+    }
+}
+
+/// The verdicts that fail the validation: judged claims that did not hold
+/// although expected to (with `strict`, every judged claim that did not
+/// hold, known failures included).
+pub fn failures(verdicts: &[Verdict], strict: bool) -> Vec<&Verdict> {
+    verdicts.iter().filter(|v| v.is_failure(strict)).collect()
 }
 
 struct Ctx {
@@ -92,14 +123,24 @@ fn verdict(
         error: error.into(),
         tolerance: tolerance.into(),
         pass,
+        known_fail: None,
     }
+}
+
+/// The number `key` of a JSON object read from `file`; a missing or
+/// non-numeric key is an error naming the file and the key (never NaN,
+/// which would make a verdict fail or pass silently).
+fn num(v: &serde_json::Value, key: &str, file: &Path) -> Result<f64> {
+    v[key]
+        .as_f64()
+        .ok_or_else(|| usage(format!("{}: no number '{key}'", file.display())))
 }
 
 /// A value and its error from a run's `exponents.json` (`key`, `key_err`).
 fn measured(dir: &Path, key: &str) -> Result<(f64, f64)> {
-    let e = json(&dir.join("exponents.json"))?;
-    let get = |k: &str| e[k].as_f64().unwrap_or(f64::NAN);
-    Ok((get(key), get(&format!("{key}_err"))))
+    let file = dir.join("exponents.json");
+    let e = json(&file)?;
+    Ok((num(&e, key, &file)?, num(&e, &format!("{key}_err"), &file)?))
 }
 
 /// Ours `(value, error)` against the paper's `value ± tolerance`.
@@ -116,7 +157,12 @@ fn against_paper(case: &str, claim: String, paper: (f64, f64), ours: (f64, f64))
     )
 }
 
-/// Two measurements `(value, error)` that should agree within `tol`.
+/// Standard errors within which two measurements count as the same.
+const SAME_SIGMAS: f64 = 3.0;
+
+/// Two measurements `(value, error)` that should agree: their difference d
+/// must be within `tol` and within [`SAME_SIGMAS`] of its standard error
+/// σ = √(σ_a² + σ_b²) (a difference of 6σ is a difference, however small).
 fn same(case: &str, claim: String, a: (f64, f64), b: (f64, f64), tol: f64) -> Verdict {
     let (d, sigma) = (a.0 - b.0, a.1.hypot(b.1));
     verdict(
@@ -125,9 +171,14 @@ fn same(case: &str, claim: String, a: (f64, f64), b: (f64, f64), tol: f64) -> Ve
         "difference 0",
         format!("{d:+.3} ± {sigma:.3}"),
         format!("{:.1} σ", d.abs() / sigma),
-        format!("±{tol}"),
-        Some(d.abs() <= tol),
+        format!("±{tol} and ≤ {SAME_SIGMAS} σ"),
+        Some(same_within(d, sigma, tol)),
     )
+}
+
+/// `|d| ≤ tol` and `|d| ≤ SAME_SIGMAS σ` (false for a NaN).
+fn same_within(d: f64, sigma: f64, tol: f64) -> bool {
+    d.abs() <= tol && d.abs() <= SAME_SIGMAS * sigma
 }
 
 fn json(path: &Path) -> Result<serde_json::Value> {
@@ -182,30 +233,45 @@ fn rel(ours: f64, reference: f64) -> f64 {
     (ours - reference) / reference
 }
 
+/// A relative difference in percent, with two significant digits below
+/// 10⁻⁵ (so that a small error is shown, not rounded to zero).
 fn pct(x: f64) -> String {
-    format!("{:+.4}%", 100.0 * x)
+    if x != 0.0 && x.abs() < 1e-5 {
+        format!("{:+.1e}%", 100.0 * x)
+    } else {
+        format!("{:+.4}%", 100.0 * x)
+    }
 }
 
-/// Kernel, when, end time, tolerance, exact (M0, M2) at t.
+/// Kernel, when, end time, tolerance of M2, exact (M0, M2) at t.
 type ExactCase = (&'static str, &'static str, f64, f64, fn(f64) -> (f64, f64));
+
+/// Relative tolerance of M0 in the exact cases: the scheme conserves
+/// number exactly for these kernels, so M0 is exact up to the integrator
+/// (rtol 10⁻⁶); measured 3.6·10⁻¹⁰ (sum), 2.0·10⁻⁹ (constant), 7·10⁻¹³
+/// (product): 10× the largest.
+const EXACT_M0_TOL: f64 = 2e-8;
 
 /// The exact solutions: moments of the constant, sum and product kernels
 /// from monodisperse initial conditions (n0 = 1, dn/dt with the ½ of paper
 /// eq. 5): constant M0 = 1/(1 + t/2), M2 = 1 + t; sum M0 = e^{−t},
-/// M2 = e^{2t}; product (t < 1) M0 = 1 − t/2, M2 = 1/(1 − t).
+/// M2 = e^{2t}; product (t < 1) M0 = 1 − t/2, M2 = 1/(1 − t). The M2
+/// tolerances are 5× the errors measured on B = 20 (sum −0.030%, constant
+/// −0.0004%, product +0.0073%), so that a change that doubles the
+/// discretisation error, or a 2% error anywhere, fails.
 fn exact(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let cases: [ExactCase; 3] = [
         (
             "sum",
             "s = 10⁴ (t = ln 10⁴ / 2)",
             0.5 * 1e4f64.ln(),
-            0.01,
+            0.0015,
             |t| ((-t).exp(), (2.0 * t).exp()),
         ),
-        ("constant", "mean mass ×100 (t = 198)", 198.0, 0.002, |t| {
+        ("constant", "mean mass ×100 (t = 198)", 198.0, 2e-5, |t| {
             (1.0 / (1.0 + 0.5 * t), 1.0 + t)
         }),
-        ("product", "t = 0.8", 0.8, 0.015, |t| {
+        ("product", "t = 0.8", 0.8, 3.5e-4, |t| {
             (1.0 - 0.5 * t, 1.0 / (1.0 - t))
         }),
     ];
@@ -229,7 +295,7 @@ fn exact(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
             format!("{m2:.6e} (exact)"),
             format!("{:.6e}", last[2]),
             pct(e2),
-            format!("±{}%", 100.0 * tol),
+            format!("±{:.3}%", 100.0 * tol),
             Some(e2.abs() <= tol),
         ));
         out.push(verdict(
@@ -238,8 +304,8 @@ fn exact(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
             format!("{m0:.6e} (exact)"),
             format!("{:.6e}", last[1]),
             pct(e0),
-            format!("±{}%", 100.0 * tol),
-            Some(e0.abs() <= tol),
+            format!("±{:.3}%", 100.0 * EXACT_M0_TOL),
+            Some(e0.abs() <= EXACT_M0_TOL),
         ));
         series.push(Series::new(
             format!("{kernel}: |M2 − exact| / exact"),
@@ -282,7 +348,8 @@ fn convergence_runs(ctx: &Ctx, bins: &[u64], s_end: f64) -> Result<Vec<(u64, f64
         let m = read_columns(&dir.join("moments.csv"), &["t", "m0"], &[])?;
         let e = analyse(&dir, None)?;
         let last = m.last().ok_or_else(|| usage("no outputs"))?;
-        rows.push((b, last[0], last[1], e["tau"].as_f64().unwrap_or(f64::NAN)));
+        let tau = num(&e, "tau", &dir.join("exponents.json"))?;
+        rows.push((b, last[0], last[1], tau));
     }
     Ok(rows)
 }
@@ -290,8 +357,11 @@ fn convergence_runs(ctx: &Ctx, bins: &[u64], s_end: f64) -> Result<Vec<(u64, f64
 /// Grid convergence of the diffsed ODE (α = 0.55): the time to reach
 /// s = 10⁴ and τ on B = 10, 20, 40 against B = 80.
 fn convergence(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
+    // the reference is a grid 4× finer than the judged B = 20, whose own
+    // error is some 60× smaller (second order: B = 40 against B = 80 differ
+    // by 0.02% in M0 where B = 20 is 0.5% off), not a neighbour of it
     let (bins, s_end): (&[u64], f64) = if ctx.quick {
-        (&[10, 20, 40], 1e3)
+        (&[10, 20, 80], 1e3)
     } else {
         (&[10, 20, 40, 80], 1e4)
     };
@@ -311,8 +381,8 @@ fn convergence(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                 format!("{:.6}", finest.1),
                 format!("{t:.6}"),
                 pct(et),
-                et.abs() <= 0.01,
-                "±1%",
+                et.abs() <= 0.003,
+                "±0.3%",
             ),
             (
                 "M0",
@@ -332,7 +402,7 @@ fn convergence(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
             ),
         ];
         for (what, reference, ours, error, ok, tol) in quantities {
-            out.push(verdict(
+            let v = verdict(
                 "convergence",
                 format!(
                     "diffsed α = 0.55, {what} at s = {s_end:.0}, B = {b} against B = {}",
@@ -343,6 +413,11 @@ fn convergence(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                 error,
                 if judged { tol } else { "—" },
                 judged.then_some(ok),
+            );
+            out.push(v.known_fail_if(
+                ctx.quick && judged && what == "τ",
+                "at s = 10³ the τ fit on B = 20 is 0.032 off B = 80 (few bins in its window at \
+                 this s); at full size, s = 10⁴, it is 0.010 and judged",
             ));
         }
     }
@@ -367,8 +442,11 @@ fn convergence(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
 /// The ODE against the Monte Carlo of the same kernel: the time at which
 /// each s-value is reached and M0 there, in standard errors of the MC.
 fn ode_vs_mc(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
+    // sized to see a 2% bias in t: the SE of t at s = 20 is 0.14% at
+    // 10⁶ × 8 and 0.31% at 2·10⁵ × 8, so a 2% bias is ≥ 6 SE, beyond
+    // |z| ≤ 4 with ≥ 95% probability (at s = 1000 the SE is 4× larger)
     let (particles, runs) = if ctx.quick {
-        (100_000, 4)
+        (200_000, 8)
     } else {
         (1_000_000, 8)
     };
@@ -565,15 +643,27 @@ fn df_alpha(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
             None => format!("theory max[2, 1/(1−α)] = {theory:.3}"),
         };
         let against = paper.unwrap_or(theory);
-        out.push(verdict(
-            "df-alpha",
-            format!("particles α = {a}: d_f from R_g against m"),
-            reference,
-            format!("{df:.3} ± {err:.3}"),
-            format!("{:+.3}", df - against),
-            "±0.1".to_string(),
-            Some((df - against).abs() <= 0.1),
-        ));
+        out.push(
+            verdict(
+                "df-alpha",
+                format!("particles α = {a}: d_f from R_g against m"),
+                reference,
+                format!("{df:.3} ± {err:.3}"),
+                format!("{:+.3}", df - against),
+                "±0.1".to_string(),
+                Some((df - against).abs() <= 0.1),
+            )
+            .known_fail_if(
+                ctx.quick,
+                "at quick size (30 000 rods to s = 100, m ∈ [10, 300]) the clusters are too small \
+             for the asymptotic d_f: 2.16–2.37 measured for α ≤ 0.55; judged at full size",
+            )
+            .known_fail_if(
+                a > 0.575,
+                "above α = 0.55 the particles' d_f stays near 2.3 where max[2, 1/(1 − α)] rises \
+             to 2.5 and 2.86 (full size: 2.29 ± 0.02 at α = 0.6, 2.35 ± 0.02 at 0.65)",
+            ),
+        );
     }
     Ok(out)
 }
@@ -594,13 +684,23 @@ fn tau_alpha(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let ode = ode_scan(ctx)?;
     for (engine, scan) in [("particles", &particles), ("mean-field ODE", &ode)] {
         let last = s_last(scan)?;
+        let why = if engine == "particles" {
+            "the particles' τ comes out 1.8–1.9 (full size, s = 400, α = 0.5–0.65), above the \
+             paper's 1.6 ± 0.1: an open gap of the reproduction"
+        } else {
+            "the mean-field ODE's τ is 1.15–1.31 (full size, s = 10⁵); the paper's 1.6 ± 0.1 \
+             is its particle simulation's, which the mean-field equations do not reproduce"
+        };
         for r in summary_rows(scan)?.iter().filter(|r| r[0] >= 0.5 - 1e-9) {
-            out.push(against_paper(
-                "tau-alpha",
-                format!("{engine} α = {}: τ of φ ~ x^−τ at s = {last}", r[0]),
-                (1.6, 0.1),
-                (r[3], r[4]),
-            ));
+            out.push(
+                against_paper(
+                    "tau-alpha",
+                    format!("{engine} α = {}: τ of φ ~ x^−τ at s = {last}", r[0]),
+                    (1.6, 0.1),
+                    (r[3], r[4]),
+                )
+                .known_fail(why),
+            );
         }
     }
     plot(&ode, &[])?;
@@ -647,22 +747,27 @@ fn phi_shape(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     ] {
         let meta = json(&scan.join("scan.json"))?;
         // φ of every point at its last s, side by side
+        let file = scan.join("scan.json");
         let points: Vec<PathBuf> = meta["points"]
             .as_array()
-            .into_iter()
-            .flatten()
-            .map(|p| scan.join(p.as_str().unwrap_or_default()))
-            .collect();
+            .filter(|p| !p.is_empty())
+            .ok_or_else(|| usage(format!("{}: no points", file.display())))?
+            .iter()
+            .map(|p| {
+                p.as_str()
+                    .map(|p| scan.join(p))
+                    .ok_or_else(|| usage(format!("{}: a point is not a name", file.display())))
+            })
+            .collect::<Result<_>>()?;
         plot(&points[0], &points[1..])?;
         keep_figure_as(&points[0], "engines_phi", res, figure)?;
-        for point in meta["points"].as_array().into_iter().flatten() {
-            let p = json(
-                &scan
-                    .join(point.as_str().unwrap_or_default())
-                    .join("point.json"),
-            )?;
-            let alpha = p["alpha"].as_f64().unwrap_or(f64::NAN);
-            let shape = p["small_x_shape"].as_str().unwrap_or("none");
+        for point in &points {
+            let file = point.join("point.json");
+            let p = json(&file)?;
+            let alpha = num(&p, "alpha", &file)?;
+            let shape = p["small_x_shape"]
+                .as_str()
+                .ok_or_else(|| usage(format!("{}: no small_x_shape", file.display())))?;
             let expected = if alpha < 0.5 { "bell" } else { "power-law" };
             out.push(verdict(
                 "phi-shape",
@@ -677,6 +782,21 @@ fn phi_shape(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                 .to_string(),
                 "same shape".to_string(),
                 Some(shape == expected),
+            )
+            .known_fail_if(
+                ctx.quick && alpha < 0.425 && engine != "particles",
+                "at quick size (s = 10⁴) the ODE's φ at α = 0.4 has not yet turned over at the \
+                 low end of the window (power law, τ = 0.65); a bell at full size, s = 10⁵",
+            )
+            .known_fail_if(
+                alpha < 0.5 && (engine == "particles" || alpha > 0.425),
+                if engine == "particles" {
+                    "below α = ½ the particles' φ still rises towards small x at the sizes run \
+                     (full size: power law with τ ≈ 1.8 at α = 0.4 and 0.45) where the paper saw a peak"
+                } else {
+                    "at α = 0.45 the ODE's φ still rises towards the low end of the window \
+                     (full size, s = 10⁵: power law, τ = 0.73); at α = 0.4 it is a bell"
+                },
             ));
         }
     }
@@ -710,18 +830,32 @@ fn rods_rosettes(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let (r, s) = (measured(&rods, "df")?, measured(&ros, "df")?);
     let mut out = Vec::new();
     for (label, dir) in [("rods", &rods), ("rosettes", &ros)] {
-        out.push(against_paper(
-            "rods-rosettes",
-            format!("α = 0.5 {label}: d_f"),
-            (2.05, 0.1),
-            measured(dir, "df")?,
-        ));
-        out.push(against_paper(
-            "rods-rosettes",
-            format!("α = 0.5 {label}: τ at s = 400 (monomer mass units)"),
-            (1.6, 0.1),
-            measured(dir, "tau")?,
-        ));
+        out.push(
+            against_paper(
+                "rods-rosettes",
+                format!("α = 0.5 {label}: d_f"),
+                (2.05, 0.1),
+                measured(dir, "df")?,
+            )
+            .known_fail_if(
+                ctx.quick && label == "rods",
+                "at quick size the rods' clusters are too small for the asymptotic d_f (2.37 \
+                 over m ∈ [10, 300]; 2.125 ± 0.022 at full size, judged there)",
+            ),
+        );
+        out.push(
+            against_paper(
+                "rods-rosettes",
+                format!("α = 0.5 {label}: τ at s = 400 (monomer mass units)"),
+                (1.6, 0.1),
+                measured(dir, "tau")?,
+            )
+            .known_fail_if(
+                label == "rods",
+                "the rods' τ is 1.81 ± 0.06 at full size, above the paper's 1.6 ± 0.1 \
+                 (see tau-alpha)",
+            ),
+        );
     }
     // the asymptotics: local d_f at the largest well-sampled masses, where
     // the monomers' own shapes (a rosette is three-dimensional at m = 3)
@@ -739,23 +873,31 @@ fn rods_rosettes(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
         Ok((swx / sw, sw.sqrt().recip()))
     };
     let (lr, ls) = (local(&rods)?, local(&ros)?);
-    out.push(same(
-        "rods-rosettes",
-        format!(
-            "α = 0.5: the same asymptotic d_f — local d_f over m ∈ [200, 1000]: rods {:.3}, rosettes {:.3}",
-            lr.0, ls.0
-        ),
-        lr,
-        ls,
-        0.1,
-    ));
-    out.push(same(
-        "rods-rosettes",
-        "α = 0.5: rods and rosettes, d_f fitted over m ∈ [30, 3000]".into(),
-        r,
-        s,
-        0.1,
-    ));
+    let apart = "rods and rosettes differ by 0.13–0.14 in d_f at full size (10 σ for the \
+                 local d_f, 6 σ for the fit): the paper's 'the same d_f' holds only within its ±0.1";
+    out.push(
+        same(
+            "rods-rosettes",
+            format!(
+                "α = 0.5: the same asymptotic d_f — local d_f over m ∈ [200, 1000]: rods {:.3}, rosettes {:.3}",
+                lr.0, ls.0
+            ),
+            lr,
+            ls,
+            0.1,
+        )
+        .known_fail(apart),
+    );
+    out.push(
+        same(
+            "rods-rosettes",
+            "α = 0.5: rods and rosettes, d_f fitted over m ∈ [30, 3000]".into(),
+            r,
+            s,
+            0.1,
+        )
+        .known_fail(apart),
+    );
     Ok(out)
 }
 
@@ -770,8 +912,8 @@ fn appendix(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
         &["s", "d_star", "y", "psi"],
         &[],
     )?;
-    let e = json(&rods.join("exponents.json"))?;
-    let df = e["linear_size_df"].as_f64().unwrap_or(f64::NAN);
+    let file = rods.join("exponents.json");
+    let df = num(&json(&file)?, "linear_size_df", &file)?;
     // D* against s: slope of ln D* on ln s over the outputs
     let mut outputs: Vec<(f64, f64)> = Vec::new();
     let mut curves: Vec<Vec<smolsed_analysis::ScalingPoint>> = Vec::new();
@@ -798,14 +940,18 @@ fn appendix(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
             .map_err(|e| usage(e.to_string()))?;
     let tol = if ctx.quick { 0.5 } else { 0.3 };
     Ok(vec![
+        // reported, not judged: D = m^{1/d_f} with the measured d_f, so the
+        // slope 1/d_f follows from the mass distribution's scaling by
+        // construction (the collapse below is the appendix's test)
         verdict(
             "appendix",
-            "α = 0.5 rods: D* = M(3)/M(2) grows as s^{1/d_f}",
+            "α = 0.5 rods: D* = M(3)/M(2) grows as s^{1/d_f} (D = m^{1/d_f} by construction: \
+             reported, not judged)",
             format!("1/d_f = {:.3}", 1.0 / df),
             format!("{:.3} ± {:.3}", fit.slope, fit.slope_err),
             pct(rel(fit.slope, 1.0 / df)),
-            "±5%".to_string(),
-            Some(rel(fit.slope, 1.0 / df).abs() <= 0.05),
+            "—".to_string(),
+            None,
         ),
         verdict(
             "appendix",
@@ -846,10 +992,12 @@ fn write_table(w: &mut dyn std::io::Write, verdicts: &[Verdict]) -> std::io::Res
     )?;
     writeln!(w, "|---|---|---|---|---|---|---|")?;
     for v in verdicts {
-        let mark = match v.pass {
-            Some(true) => "pass",
-            Some(false) => "**fail**",
-            None => "reported",
+        let mark = match (v.pass, &v.known_fail) {
+            (Some(true), None) => "pass".to_string(),
+            (Some(true), Some(_)) => "pass (marked known-fail)".to_string(),
+            (Some(false), None) => "**fail**".to_string(),
+            (Some(false), Some(why)) => format!("known-fail: {why}"),
+            (None, _) => "reported".to_string(),
         };
         writeln!(
             w,
@@ -928,8 +1076,9 @@ pub fn validate(
                 writeln!(
                     w,
                     "At quick sizes (30 000 rods to s = 100) the particle cases are far from the paper's \
-                     250 000 rods to s = 400 and are not expected to meet its tolerances; the exact, \
-                     convergence and ODE–MC cases are.\n"
+                     250 000 rods to s = 400; a claim that does not hold at these sizes is judged all \
+                     the same and marked known-fail with the measured reason. `smolsed validate` \
+                     exits 1 if any other judged claim fails (`--strict`: any judged claim).\n"
                 )?;
             }
             write_table(w, &all)
@@ -937,4 +1086,61 @@ pub fn validate(
         write_json_ordered(&ctx.results, "verdicts.json", &all)?;
     }
     Ok(all)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_needs_the_difference_within_tolerance_and_error() {
+        // 0.128 ± 0.013 (the rods against rosettes at full size): 10 σ
+        assert!(!same_within(0.128, 0.013, 0.1));
+        // within 0.1 but 6.8 σ: not the same
+        assert!(!same_within(0.068, 0.01, 0.1));
+        // within 3 σ but beyond the tolerance
+        assert!(!same_within(0.15, 0.06, 0.1));
+        assert!(same_within(0.05, 0.02, 0.1));
+        assert!(same_within(-0.05, 0.02, 0.1));
+        assert!(!same_within(f64::NAN, 0.02, 0.1));
+        let v = same("c", "claim".into(), (2.1, 0.01), (2.0, 0.01), 0.2);
+        assert_eq!(v.pass, Some(false), "{v:?}");
+        let v = same("c", "claim".into(), (2.01, 0.01), (2.0, 0.01), 0.2);
+        assert_eq!(v.pass, Some(true), "{v:?}");
+    }
+
+    #[test]
+    fn a_missing_number_is_an_error_naming_file_and_key() {
+        let v: serde_json::Value = serde_json::json!({"df": 2.1, "tau": null, "shape": "bell"});
+        let file = Path::new("run/exponents.json");
+        assert_eq!(num(&v, "df", file).unwrap(), 2.1);
+        for key in ["tau", "shape", "absent"] {
+            let e = num(&v, key, file).unwrap_err().to_string();
+            assert!(e.contains("run/exponents.json") && e.contains(key), "{e}");
+        }
+    }
+
+    #[test]
+    fn only_unexpected_failures_fail_unless_strict() {
+        let v = |pass, known: bool| {
+            let v = verdict("c", "claim", "r", "o", "e", "t", pass);
+            if known { v.known_fail("measured") } else { v }
+        };
+        let all = [
+            v(Some(true), false),
+            v(None, false),
+            v(Some(false), true),
+            v(Some(true), true),
+        ];
+        assert!(failures(&all, false).is_empty());
+        assert_eq!(failures(&all, true).len(), 1);
+        let mut more = all.to_vec();
+        more.push(v(Some(false), false));
+        assert_eq!(failures(&more, false).len(), 1);
+        assert_eq!(failures(&more, true).len(), 2);
+        let mut table = Vec::new();
+        write_table(&mut table, &more).unwrap();
+        let table = String::from_utf8(table).unwrap();
+        assert!(table.contains("known-fail: measured") && table.contains("**fail**"));
+    }
 }
