@@ -39,7 +39,7 @@ pub struct StartArgs {
     /// Total initial number per unit volume [default: 1].
     #[arg(long, allow_negative_numbers = true)]
     pub n0: Option<f64>,
-    /// K: integer masses 1..K get a bin each [default: 16, more above 40 bins per decade so that no cell is narrower than 1].
+    /// K: integer masses 1..K get a bin each [default: 16, more above 40 bins per decade so that no cell is narrower than 1]; with --max-mass ≤ K every mass has its own bin (the fully discrete equations, fast sums without pair tables, up to 1048576 masses).
     #[arg(long, allow_negative_numbers = true)]
     pub exact_below: Option<u64>,
     /// Output times t1,t2,...; the run ends at the last.
@@ -78,6 +78,24 @@ pub struct SolverArgs {
     /// Absolute tolerance [default: 1e-12 × n0].
     #[arg(long, allow_negative_numbers = true)]
     pub atol: Option<f64>,
+    /// Collision sums: auto, direct (every pair), fft (prefix-sum losses, FFT gains) or tables (the pair tables) [default: auto: fft when every mass up to --max-mass has its own bin, tables otherwise].
+    #[arg(long)]
+    pub discrete_sums: Option<String>,
+}
+
+impl SolverArgs {
+    /// The options of this group.
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            max_mass: self.max_mass,
+            method: self.method.clone(),
+            scheme: self.scheme.clone(),
+            rtol: self.rtol,
+            atol: self.atol,
+            discrete_sums: self.discrete_sums.clone(),
+            ..Default::default()
+        }
+    }
 }
 
 /// Flags of the stochastic ensembles (mc, particles).
@@ -201,16 +219,10 @@ impl KernelArgs {
 impl RunArgs {
     /// The run options the flags give.
     pub fn options(&self) -> RunOptions {
-        RunOptions {
-            max_mass: self.solver.max_mass,
-            method: self.solver.method.clone(),
-            scheme: self.solver.scheme.clone(),
-            rtol: self.solver.rtol,
-            atol: self.solver.atol,
-            ..Default::default()
-        }
-        .or(self.common.options())
-        .or(self.kernel.options())
+        self.solver
+            .options()
+            .or(self.common.options())
+            .or(self.kernel.options())
     }
 }
 

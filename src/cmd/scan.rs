@@ -125,11 +125,6 @@ impl ScanArgs {
     fn options(&self) -> RunOptions {
         RunOptions {
             s_values: self.s_values.clone(),
-            max_mass: self.solver.max_mass,
-            method: self.solver.method.clone(),
-            scheme: self.solver.scheme.clone(),
-            rtol: self.solver.rtol,
-            atol: self.solver.atol,
             runs: self.ensemble.runs,
             seed: self.ensemble.seed,
             particles: self.particles,
@@ -137,6 +132,7 @@ impl ScanArgs {
             monomer: self.monomer.clone(),
             ..Default::default()
         }
+        .or(self.solver.options())
         .or(self.start.options())
     }
 

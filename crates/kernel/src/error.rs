@@ -12,8 +12,8 @@ pub enum KernelError {
     /// An unknown kernel name.
     #[error("unknown kernel '{0}' (expected one of: diffsed, constant, sum, product)")]
     UnknownKernel(String),
-    /// The number of exactly resolved integer masses must be in 1..=MAX_BINS.
-    #[error("exact_below (the integer masses with a bin each) must be between 1 and {max}, got {0}", max = crate::MAX_BINS)]
+    /// The number of exactly resolved integer masses must be in 1..=MAX_EXACT_MASSES.
+    #[error("exact_below (the integer masses with a bin each) must be between 1 and {max}, got {0}", max = crate::MAX_EXACT_MASSES)]
     InvalidExactBelow(u64),
     /// Geometric bins per decade must be between 1 and 1000.
     #[error("bins_per_decade must be between 1 and 1000, got {0}")]

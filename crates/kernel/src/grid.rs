@@ -17,10 +17,10 @@ pub struct GridSpec {
 }
 
 impl GridSpec {
-    /// Checks the parameters: 1 ≤ K ≤ [`MAX_BINS`](crate::MAX_BINS),
+    /// Checks the parameters: 1 ≤ K ≤ [`MAX_EXACT_MASSES`](crate::MAX_EXACT_MASSES),
     /// 1 ≤ B ≤ 1000, max mass finite and ≥ 2.
     pub fn validate(&self) -> Result<(), KernelError> {
-        if !(1..=crate::MAX_BINS as u64).contains(&self.exact_below) {
+        if !(1..=crate::MAX_EXACT_MASSES as u64).contains(&self.exact_below) {
             return Err(KernelError::InvalidExactBelow(self.exact_below));
         }
         if !(1..=1000).contains(&self.bins_per_decade) {

@@ -31,6 +31,60 @@ pub trait Kernel: Debug + Send + Sync {
         }
         1.5 * max
     }
+
+    /// The kernel as a finite sum of products, if it has one: on x ≤ y,
+    /// `K(x, y) = Σ_r c_r x^{p_r} y^{q_r}` exactly (see [`SeparableForm`]).
+    /// The fully discrete solver uses it for prefix-sum losses and FFT
+    /// gains; a kernel without one (the default) keeps the direct sums.
+    fn separable(&self) -> Option<SeparableForm> {
+        None
+    }
+}
+
+/// One product `c · x^p · y^q` of a [`SeparableForm`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeparableTerm {
+    /// Coefficient c.
+    pub coef: f64,
+    /// Exponent p of the smaller mass x.
+    pub p: f64,
+    /// Exponent q of the larger mass y.
+    pub q: f64,
+}
+
+/// A kernel written on the triangle x ≤ y as a sum of r products,
+/// `K(x, y) = Σ_r c_r x^{p_r} y^{q_r}` (and `K(y, x) = K(x, y)` by symmetry).
+/// For diffsed (paper eq. 7, a = α − 1/d_f, b = 1/d_f) it is
+/// `sgn(a) (y^a − x^a)(x^{2b} + 2 x^b y^b + y^{2b})`, six products; the
+/// constant, sum and product kernels have one, two and one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeparableForm {
+    /// The products.
+    pub terms: Vec<SeparableTerm>,
+}
+
+impl SeparableForm {
+    /// The form's value at `(x, y)`, ordered so that the first mass is the smaller.
+    pub fn eval(&self, x: f64, y: f64) -> f64 {
+        let (x, y) = if x <= y { (x, y) } else { (y, x) };
+        self.terms
+            .iter()
+            .map(|t| t.coef * x.powf(t.p) * y.powf(t.q))
+            .sum()
+    }
+
+    /// The distinct exponents of both sides, in first-seen order.
+    pub fn exponents(&self) -> Vec<f64> {
+        let mut e: Vec<f64> = Vec::new();
+        for t in &self.terms {
+            for v in [t.p, t.q] {
+                if !e.contains(&v) {
+                    e.push(v);
+                }
+            }
+        }
+        e
+    }
 }
 
 /// The built-in kernels of ARCHITECTURE.md.
@@ -148,6 +202,29 @@ impl Kernel for BuiltinKernel {
         }
     }
 
+    fn separable(&self) -> Option<SeparableForm> {
+        let t = |coef: f64, p: f64, q: f64| SeparableTerm { coef, p, q };
+        let terms = match *self {
+            Self::Constant => vec![t(1.0, 0.0, 0.0)],
+            Self::Sum => vec![t(1.0, 1.0, 0.0), t(1.0, 0.0, 1.0)],
+            Self::Product => vec![t(1.0, 1.0, 1.0)],
+            Self::Diffsed { alpha, df } => {
+                // on x ≤ y: |x^a − y^a| = sgn(a)(y^a − x^a)
+                let (a, b) = (alpha - 1.0 / df, 1.0 / df);
+                let s = if a < 0.0 { -1.0 } else { 1.0 };
+                vec![
+                    t(s, 2.0 * b, a),
+                    t(2.0 * s, b, a + b),
+                    t(s, 0.0, a + 2.0 * b),
+                    t(-s, a + 2.0 * b, 0.0),
+                    t(-2.0 * s, a + b, b),
+                    t(-s, a, 2.0 * b),
+                ]
+            }
+        };
+        Some(SeparableForm { terms })
+    }
+
     fn name(&self) -> &str {
         match self {
             Self::Constant => "constant",
@@ -239,6 +316,26 @@ mod tests {
                 let b = k.bound((x0, x0 + dx), (y0, y0 + dy));
                 let val = k.rate(x0 + u * dx, y0 + v * dy);
                 prop_assert!(val <= b * (1.0 + 1e-12), "{k:?}: {val} > {b}");
+            }
+        }
+
+        #[test]
+        fn separable_forms_equal_the_kernels(
+            x in 1.0f64..1e5, y in 1.0f64..1e5, alpha in 0.05f64..1.0, df in 1.5f64..3.0,
+        ) {
+            for k in [BuiltinKernel::Constant, BuiltinKernel::Sum, BuiltinKernel::Product,
+                      BuiltinKernel::diffsed(alpha, Some(df)).unwrap()] {
+                let form = k.separable().unwrap();
+                let exact = k.rate(x, y);
+                // the six diffsed products cancel to |x^a − y^a|: the
+                // rounding is relative to the largest product, y^{a+2b}
+                let scale = form.terms.iter().map(|t| {
+                    let (lo, hi) = (x.min(y), x.max(y));
+                    (t.coef * lo.powf(t.p) * hi.powf(t.q)).abs()
+                }).fold(0.0, f64::max);
+                let got = form.eval(x, y);
+                prop_assert!((got - exact).abs() <= 1e-13 * scale, "{k:?} ({x}, {y}): {got} against {exact}");
+                prop_assert_eq!(form.eval(x, y), form.eval(y, x));
             }
         }
 

@@ -26,8 +26,15 @@ pub use error::KernelError;
 /// The largest number of bins a grid may have: the pair tables grow as the
 /// square of it (about 300 bytes per pair, 2.4 GB at this size).
 pub const MAX_BINS: usize = 4000;
+
+/// The largest number of integer masses with a bin each (`exact_below`):
+/// a fully discrete grid with a separable kernel needs no pair tables, only
+/// a few vectors of this length.
+pub const MAX_EXACT_MASSES: usize = 1 << 20;
 pub use grid::{Bin, BinKind, GridSpec, MassGrid};
-pub use kernel::{BuiltinKernel, Kernel, KernelMatrix, self_consistent_df};
+pub use kernel::{
+    BuiltinKernel, Kernel, KernelMatrix, SeparableForm, SeparableTerm, self_consistent_df,
+};
 
 /// When an engine writes output; the run ends at the last one. Shared by
 /// every engine so that a run's stop condition means the same everywhere.

@@ -1,9 +1,13 @@
 //! Benchmarks: one right-hand side and one Jacobian as a function of the
-//! number of bins, the sum kernel to s = 10⁴, and the default paper run.
+//! number of bins, the sum kernel to s = 10⁴, the default paper run, one
+//! fully discrete right-hand side (direct and fft sums) for N = 512 …
+//! 65 536 masses, and the fully discrete 2048-mass run of issue 14.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
-use smolsed_ode::{Init, Method, Outputs, Scheme, Sectional, SolverOptions, solve_from_init};
+use smolsed_ode::{
+    Init, Method, Outputs, Scheme, Sectional, SolverOptions, SumMethod, solve_from_init,
+};
 use std::hint::black_box;
 use std::sync::Arc;
 
@@ -53,6 +57,78 @@ fn rhs_and_jacobian(c: &mut Criterion) {
     group.finish();
 }
 
+/// A fully discrete diffsed system on masses 1..=n with an exponential
+/// distribution (the shape of a late-time tail, decaying over n/8).
+fn discrete_system(n: usize, sums: SumMethod) -> (Sectional, Vec<f64>) {
+    let spec = GridSpec {
+        exact_below: n as u64,
+        bins_per_decade: 20,
+        max_mass: Some(n as f64),
+    };
+    let grid = MassGrid::new(spec, n as f64).unwrap();
+    let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+    let sys = Sectional::with_sums(grid, kernel, Scheme::Galerkin, sums).unwrap();
+    let mut u = vec![0.0; sys.dim()];
+    for m in 1..=n {
+        u[2 * (m - 1)] = (-8.0 * m as f64 / n as f64).exp() / n as f64;
+    }
+    (sys, u)
+}
+
+/// One fully discrete right-hand side, N = 512 … 65 536 masses; throughput
+/// in mass pairs of the gains (N²/4).
+fn discrete_rhs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("discrete_rhs");
+    for n in [512usize, 2048, 8192, 16384, 65536] {
+        let mut sums = vec![SumMethod::Fft];
+        if n <= 2048 {
+            sums.push(SumMethod::Direct);
+        }
+        for s in sums {
+            let (sys, u) = discrete_system(n, s);
+            let mut du = vec![0.0; sys.dim()];
+            group.throughput(Throughput::Elements(sys.mass_pairs() as u64));
+            group.bench_with_input(BenchmarkId::new(s.name(), n), &n, |b, _| {
+                b.iter(|| sys.rhs(black_box(&u), &mut du))
+            });
+        }
+    }
+    group.finish();
+}
+
+/// The issue's fully discrete run: diffsed α = 0.55, rods, 2048 masses to
+/// t = 5 at rtol 1e-8 (dopri54, fft sums).
+fn discrete_runs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("discrete_runs");
+    group.sample_size(10);
+    group.bench_function("diffsed_2048_to_t5_rtol1e-8", |b| {
+        b.iter(|| {
+            let spec = GridSpec {
+                exact_below: 2048,
+                bins_per_decade: 20,
+                max_mass: Some(2048.0),
+            };
+            let kern: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+            let mut opt = SolverOptions::defaults(1.0);
+            opt.rtol = 1e-8;
+            solve_from_init(
+                spec,
+                kern,
+                Scheme::Galerkin,
+                Init::Rods,
+                1.0,
+                &Outputs::Times(vec![1.0, 2.0, 3.0, 4.0, 5.0]),
+                &opt,
+                |_, _| {},
+            )
+            .unwrap()
+            .stats
+            .rhs_evals
+        })
+    });
+    group.finish();
+}
+
 fn run_case(kernel: BuiltinKernel, init: Init, outputs: &Outputs, method: Method) -> f64 {
     let spec = GridSpec {
         exact_below: 16,
@@ -93,5 +169,11 @@ fn whole_runs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rhs_and_jacobian, whole_runs);
+criterion_group!(
+    benches,
+    rhs_and_jacobian,
+    whole_runs,
+    discrete_rhs,
+    discrete_runs
+);
 criterion_main!(benches);

@@ -7,7 +7,7 @@ use crate::rosenbrock::Rosenbrock;
 use crate::system::Stats;
 use crate::tableau::{DORMAND_PRINCE_54, RODAS4};
 use crate::{Init, initial_state};
-use crate::{OdeError, Scheme, Sectional};
+use crate::{OdeError, Scheme, Sectional, SumMethod};
 use smolsed_kernel::{GridSpec, Kernel, MassGrid, Outputs};
 use std::sync::Arc;
 use std::time::Instant;
@@ -61,6 +61,9 @@ pub struct SolverOptions {
     /// The grid grows by a decade when the mass in its top half-decade
     /// exceeds this fraction of the total.
     pub grow_threshold: f64,
+    /// How the collision sums are evaluated ([`SumMethod`]).
+    #[serde(default)]
+    pub sums: SumMethod,
 }
 
 impl SolverOptions {
@@ -77,6 +80,7 @@ impl SolverOptions {
             negative_tolerance: 1e-9 * n0,
             mass_tolerance: 1e-9,
             grow_threshold: 1e-12,
+            sums: SumMethod::Auto,
         }
     }
 
@@ -237,9 +241,11 @@ pub fn solve_from_init(
         .max_mass
         .unwrap_or_else(|| 10.0 * (spec.exact_below as f64 + 0.5).max(init.max_mass()));
     let grid = MassGrid::new(spec, top).map_err(|e| OdeError::InvalidOption(e.to_string()))?;
-    if grid.len() > smolsed_kernel::MAX_BINS {
+    if Sectional::check_sums(&grid, kernel.as_ref(), options.sums)? == SumMethod::Tables
+        && grid.len() > smolsed_kernel::MAX_BINS
+    {
         return Err(OdeError::InvalidOption(format!(
-            "the grid would start with {} bins, more than the limit of {} (lower the largest mass, the integer masses K or the bins per decade)",
+            "the grid would start with {} bins, more than the limit of {} for the pair tables (lower the largest mass, the integer masses K or the bins per decade)",
             grid.len(),
             smolsed_kernel::MAX_BINS
         )));
@@ -264,9 +270,10 @@ pub fn solve(
     let start = Instant::now();
     let mut stats = Stats::default();
     let table_start = Instant::now();
-    let mut sys = Sectional::new(grid, kernel.clone(), scheme);
+    let mut sys = Sectional::with_sums(grid, kernel.clone(), scheme, options.sums)?;
     stats.table_seconds += table_start.elapsed().as_secs_f64();
     assert_eq!(u0.len(), sys.dim(), "initial state does not match the grid");
+    check_dense_size(options.method, sys.dim())?;
 
     let targets: Vec<f64> = match outputs {
         Outputs::Times(v) | Outputs::SValues(v) => v.clone(),
@@ -416,6 +423,7 @@ pub fn solve(
         h = h_next;
     }
     stats.wall_seconds = start.elapsed().as_secs_f64();
+    stats.direct_fallback_bins = sys.direct_fallback_bins();
     Ok(Solution {
         snapshots,
         system: sys,
@@ -427,6 +435,21 @@ pub fn solve(
         },
         max_mass_drift: max_drift,
     })
+}
+
+/// The implicit method's largest system: it holds the Jacobian and its LU
+/// as two dense `dim × dim` matrices (2 × 512 MiB at this size).
+pub const MAX_DENSE_UNKNOWNS: usize = 8192;
+
+/// Refuses an implicit run whose dense matrices would not fit.
+fn check_dense_size(method: Method, dim: usize) -> Result<(), OdeError> {
+    if method == Method::Rodas4 && dim > MAX_DENSE_UNKNOWNS {
+        let gib = 2.0 * (dim as f64).powi(2) * 8.0 / (1u64 << 30) as f64;
+        return Err(OdeError::InvalidOption(format!(
+            "the implicit method would hold two dense {dim} × {dim} matrices ({gib:.1} GiB) for {dim} unknowns, more than the limit of {MAX_DENSE_UNKNOWNS}; the explicit method needs none"
+        )));
+    }
+    Ok(())
 }
 
 fn snapshot(sys: &Sectional, t: f64, y: &[f64]) -> Snapshot {

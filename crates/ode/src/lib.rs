@@ -17,6 +17,7 @@
 //! grid growth and the work counters in [`Stats`].
 
 mod controller;
+mod discrete;
 mod driver;
 mod error;
 mod explicit;
@@ -29,8 +30,10 @@ mod system;
 pub mod tableau;
 
 pub use controller::{PiController, error_norm};
+pub use discrete::{DIRECT_BLOCK, FFT_RELATIVE_BOUND, SumMethod};
 pub use driver::{
-    Method, Snapshot, Solution, SolverOptions, StopReason, solve, solve_from_init, weight_average,
+    MAX_DENSE_UNKNOWNS, Method, Snapshot, Solution, SolverOptions, StopReason, solve,
+    solve_from_init, weight_average,
 };
 pub use error::OdeError;
 pub use explicit::ExplicitRk;

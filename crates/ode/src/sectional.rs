@@ -44,6 +44,7 @@
 //! measured figures are in `validation/README.md`. [`Scheme::FixedPivot`]
 //! (Kumar & Ramkrishna 1996) is kept on the same tables as a cross-check.
 
+use crate::discrete::{Discrete, SumMethod};
 use crate::quadrature::gauss_legendre;
 use rayon::prelude::*;
 use smolsed_kernel::{BinKind, Kernel, MassGrid};
@@ -87,6 +88,8 @@ pub struct Sectional {
     exact: Vec<bool>,
     pairs: Vec<Pair>,
     births: Vec<Birth>,
+    /// The fully discrete sums, used instead of the tables when set.
+    discrete: Option<Discrete>,
     /// Scratch for the limited state (no allocation per call).
     limited_state: Scratch,
 }
@@ -134,9 +137,99 @@ fn dot4(a: &[f64; 4], q: &[f64; 4]) -> f64 {
 }
 
 impl Sectional {
-    /// Builds the tables for `grid` and `kernel` (cell pairs in parallel).
+    /// Builds the equations for `grid` and `kernel` with the sums of
+    /// [`SumMethod::Auto`]: the fully discrete fast sums when every bin is
+    /// an integer mass (capped grid) and the kernel is separable, the pair
+    /// tables (cell pairs in parallel) otherwise.
     pub fn new(grid: MassGrid, kernel: Arc<dyn Kernel>, scheme: Scheme) -> Self {
-        Self::build(grid, kernel, scheme, None)
+        let sums = Self::resolve(&grid, kernel.as_ref(), SumMethod::Auto);
+        Self::build(grid, kernel, scheme, sums, None)
+    }
+
+    /// Whether `grid` is fully discrete: every bin an integer mass and the
+    /// grid capped, so it never grows.
+    pub fn is_fully_discrete(grid: &MassGrid) -> bool {
+        grid.n_exact() == grid.len() && grid.is_capped()
+    }
+
+    /// The sums `requested` resolves to on `grid` for `kernel` (never
+    /// `Auto`), or why they cannot be used.
+    pub fn check_sums(
+        grid: &MassGrid,
+        kernel: &dyn Kernel,
+        requested: SumMethod,
+    ) -> Result<SumMethod, crate::OdeError> {
+        let discrete = Self::is_fully_discrete(grid);
+        let separable = kernel.separable().is_some();
+        let bad = |m: String| Err(crate::OdeError::InvalidOption(m));
+        match requested {
+            SumMethod::Direct | SumMethod::Fft if !discrete => bad(format!(
+                "the {} sums need a fully discrete grid (every mass up to the largest its own bin: integer masses K at least the largest mass); this grid has {} integer bins of {}",
+                requested.name(),
+                grid.n_exact(),
+                grid.len()
+            )),
+            SumMethod::Fft if !separable => bad(format!(
+                "the fft sums need a kernel with a separable form; kernel '{}' has none",
+                kernel.name()
+            )),
+            SumMethod::Direct if !separable && grid.len() > smolsed_kernel::MAX_BINS => {
+                bad(format!(
+                    "the direct sums of kernel '{}' (no separable form) tabulate K for every pair: {} masses is more than the limit of {}",
+                    kernel.name(),
+                    grid.len(),
+                    smolsed_kernel::MAX_BINS
+                ))
+            }
+            _ => {
+                let sums = Self::resolve(grid, kernel, requested);
+                if sums == SumMethod::Tables && grid.len() > smolsed_kernel::MAX_BINS {
+                    return bad(format!(
+                        "the pair tables for {} bins would exceed the limit of {} bins (they grow as bins²; a fully discrete grid with a separable kernel needs none)",
+                        grid.len(),
+                        smolsed_kernel::MAX_BINS
+                    ));
+                }
+                Ok(sums)
+            }
+        }
+    }
+
+    fn resolve(grid: &MassGrid, kernel: &dyn Kernel, requested: SumMethod) -> SumMethod {
+        match requested {
+            SumMethod::Auto if Self::is_fully_discrete(grid) && kernel.separable().is_some() => {
+                SumMethod::Fft
+            }
+            SumMethod::Auto => SumMethod::Tables,
+            other => other,
+        }
+    }
+
+    /// The equations with the sums `sums` (checked by [`Sectional::check_sums`]).
+    pub fn with_sums(
+        grid: MassGrid,
+        kernel: Arc<dyn Kernel>,
+        scheme: Scheme,
+        sums: SumMethod,
+    ) -> Result<Self, crate::OdeError> {
+        let sums = Self::check_sums(&grid, kernel.as_ref(), sums)?;
+        Ok(Self::build(grid, kernel, scheme, sums, None))
+    }
+
+    /// The sums in use: `Tables`, `Direct` or `Fft`.
+    pub fn sums(&self) -> SumMethod {
+        match &self.discrete {
+            None => SumMethod::Tables,
+            Some(d) if d.uses_fft() => SumMethod::Fft,
+            Some(_) => SumMethod::Direct,
+        }
+    }
+
+    /// Gains the fft sums recomputed directly because the FFT's rounding
+    /// bound exceeded [`crate::discrete::FFT_RELATIVE_BOUND`] of the gain
+    /// (summed over every right-hand side so far).
+    pub fn direct_fallback_bins(&self) -> u64 {
+        self.discrete.as_ref().map_or(0, |d| d.fallbacks())
     }
 
     /// The same equations on `grid`, a grown copy of this one's grid (its
@@ -149,13 +242,18 @@ impl Sectional {
             grid.len() >= n_old && grid.bins()[..n_old] == self.grid.bins()[..],
             "the new grid must extend the old one"
         );
-        Self::build(grid, self.kernel.clone(), self.scheme, Some(self))
+        let sums = match self.sums() {
+            SumMethod::Tables => SumMethod::Tables,
+            _ => Self::resolve(&grid, self.kernel.as_ref(), SumMethod::Auto),
+        };
+        Self::build(grid, self.kernel.clone(), self.scheme, sums, Some(self))
     }
 
     fn build(
         grid: MassGrid,
         kernel: Arc<dyn Kernel>,
         scheme: Scheme,
+        sums: SumMethod,
         previous: Option<&Sectional>,
     ) -> Self {
         let bins = grid.bins();
@@ -163,6 +261,22 @@ impl Sectional {
         let centre: Vec<f64> = bins.iter().map(|b| b.pivot).collect();
         let half: Vec<f64> = bins.iter().map(|b| 0.5 * b.width()).collect();
         let exact: Vec<bool> = bins.iter().map(|b| holds_a_point_mass(b, scheme)).collect();
+        if matches!(sums, SumMethod::Direct | SumMethod::Fft) {
+            let discrete = Discrete::new(n, kernel.as_ref(), sums == SumMethod::Fft);
+            return Sectional {
+                grid,
+                kernel,
+                scheme,
+                centre,
+                half,
+                exact,
+                pairs: Vec::new(),
+                births: Vec::new(),
+                discrete: Some(discrete),
+                limited_state: Scratch::default(),
+            };
+        }
+        let previous = previous.filter(|p| p.discrete.is_none());
         let edges: Vec<f64> = bins
             .iter()
             .map(|b| b.lo)
@@ -216,6 +330,7 @@ impl Sectional {
             exact,
             pairs,
             births,
+            discrete: None,
             limited_state: Scratch::default(),
         }
     }
@@ -240,9 +355,18 @@ impl Sectional {
         DOF * (self.n_bins() + 1)
     }
 
-    /// Number of cell pairs the right-hand side visits.
+    /// Number of cell pairs in the pair tables (0 with the fully discrete sums).
     pub fn n_pairs(&self) -> usize {
         self.pairs.len()
+    }
+
+    /// Pairs of integer masses `i ≤ j` with `i + j ≤ N` a fully discrete
+    /// right-hand side couples (the gains' pairs; 0 with the tables).
+    pub fn mass_pairs(&self) -> usize {
+        self.discrete.as_ref().map_or(0, |d| {
+            let n = d.len();
+            (2..=n).map(|k| k / 2).sum()
+        })
     }
 
     /// Whether bin `b` holds a single mass (its `S` is identically zero).
@@ -275,6 +399,10 @@ impl Sectional {
     pub fn rhs(&self, u: &[f64], du: &mut [f64]) {
         assert_eq!(u.len(), self.dim());
         assert_eq!(du.len(), self.dim());
+        if let Some(d) = &self.discrete {
+            d.rhs(u, du);
+            return;
+        }
         // the limited state, written into the odd slots of a local copy-free
         // view: v[2b] = N_b, v[2b+1] = S̃_b
         let mut v = self
@@ -312,6 +440,10 @@ impl Sectional {
         let d = self.dim();
         assert_eq!(u.len(), d);
         assert_eq!(jac.len(), d * d);
+        if let Some(disc) = &self.discrete {
+            disc.jacobian(u, jac);
+            return;
+        }
         let nb = self.n_bins();
         let lim: Vec<(f64, f64, f64)> = (0..nb)
             .map(|b| Self::limited(u[2 * b], u[2 * b + 1]))

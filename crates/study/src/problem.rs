@@ -10,7 +10,7 @@
 use crate::error::{Result, invalid, usage};
 use serde::{Deserialize, Serialize};
 use smolsed_kernel::{BuiltinKernel, GridSpec, Outputs};
-use smolsed_ode::{Init, Method, Scheme, SolverOptions};
+use smolsed_ode::{Init, Method, Scheme, SolverOptions, SumMethod};
 use smolsed_particles::Monomer;
 
 /// Default α: the paper's main case (fig. 2, 3).
@@ -78,6 +78,9 @@ pub struct RunOptions {
     pub rtol: Option<f64>,
     /// Absolute tolerance [1e-12 × n0] (ODE).
     pub atol: Option<f64>,
+    /// Collision sums: auto, direct, fft or tables [auto: fft on a fully
+    /// discrete grid, tables otherwise] (ODE).
+    pub discrete_sums: Option<String>,
     /// Initial clusters per run [100000] (MC).
     pub particles: Option<i64>,
     /// Independent runs [8 MC, 1 particles].
@@ -112,6 +115,7 @@ impl RunOptions {
             scheme,
             rtol,
             atol,
+            discrete_sums,
             particles,
             runs,
             seed,
@@ -142,6 +146,7 @@ impl RunOptions {
             scheme,
             rtol,
             atol,
+            discrete_sums,
             particles,
             runs,
             seed,
@@ -378,7 +383,15 @@ impl OdeProblem {
     /// Applies defaults and checks every option.
     pub fn resolve(o: &RunOptions) -> Result<Self> {
         let mut allowed = KERNEL_OPTIONS.to_vec();
-        allowed.extend(["s_values", "max_mass", "method", "scheme", "rtol", "atol"]);
+        allowed.extend([
+            "s_values",
+            "max_mass",
+            "method",
+            "scheme",
+            "rtol",
+            "atol",
+            "discrete_sums",
+        ]);
         o.only("ode", &allowed)?;
         let KernelSetup {
             kernel,
@@ -405,6 +418,10 @@ impl OdeProblem {
             None if scheme == Scheme::FixedPivot => Method::Rodas4,
             None => Method::Dopri54,
         };
+        if let Some(name) = &o.discrete_sums {
+            solver.sums =
+                SumMethod::from_name(name).map_err(|e| invalid("discrete_sums", e.to_string()))?;
+        }
         if let Some(r) = o.rtol {
             solver.rtol = r;
         }

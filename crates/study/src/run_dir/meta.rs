@@ -107,8 +107,13 @@ pub struct GridInfo {
     pub top: f64,
     /// Length of the state vector.
     pub unknowns: usize,
-    /// Cell pairs the right-hand side visits.
+    /// Cell pairs of the pair tables the right-hand side visits (0 with the
+    /// fully discrete sums).
     pub cell_pairs: usize,
+    /// Mass pairs `i ≤ j`, `i + j ≤ N`, of the fully discrete gains (0 with
+    /// the tables; absent in older runs).
+    #[serde(default)]
+    pub mass_pairs: usize,
 }
 
 /// The integrator used and its work counters.
@@ -124,7 +129,12 @@ pub struct SolverInfo {
     /// Absolute tolerance.
     #[serde(deserialize_with = "super::nan_if_null")]
     pub atol: f64,
-    /// Steps, rejections, RHS and Jacobian evaluations, wall times.
+    /// How the collision sums were evaluated: `tables`, `direct` or `fft`
+    /// (absent in older runs, which all used the tables).
+    #[serde(default)]
+    pub sums: Option<String>,
+    /// Steps, rejections, RHS and Jacobian evaluations, wall times, gains
+    /// the fft sums recomputed directly.
     pub stats: Stats,
 }
 

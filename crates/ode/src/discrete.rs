@@ -1,0 +1,715 @@
+//! The fully discrete rate equations: every integer mass `1..=N` its own
+//! bin, no pair tables.
+//!
+//! ```text
+//! dn_k/dt = g_k − n_k L_k,   g_k = Σ_{i<j, i+j=k} K_ij n_i n_j + [k even] ½ K_hh n_h²  (h = k/2),
+//!                            L_k = Σ_{j=1..N} K_kj n_j,
+//! ```
+//!
+//! (paper eq. 6 with its factor ½, the loss over all j including j = k).
+//! Products heavier than N go to the sink: its number and mass rates are
+//! the sums over the pairs with `i + j > N` (zero when nothing can leave).
+//! Number and mass are conserved to rounding with the direct sums, and to
+//! the gains' accuracy (below [`FFT_RELATIVE_BOUND`] of each) with the fft
+//! sums.
+//!
+//! Two ways to evaluate the sums ([`SumMethod`]):
+//!
+//! * **direct** — every pair: N²/4 pairs for the gains, N² for the losses.
+//!   The reference.
+//! * **fft** — for a kernel with a separable form on i ≤ j,
+//!   `K_ij = Σ_r c_r i^{p_r} j^{q_r}` ([`smolsed_kernel::SeparableForm`]):
+//!   the losses in O(N r) from prefix and suffix sums of `j^e n_j`; the gains
+//!   as a half-convolution, the triangle i < j split recursively into
+//!   squares `[lo, mid) × [mid, hi)` (all i < j), each a full convolution of
+//!   `c_r i^{p_r} n_i` with `j^{q_r} n_j` done by one real FFT per distinct
+//!   exponent and side and one inverse, and direct sums on squares and
+//!   triangles below [`DIRECT_BLOCK`]: O(N log² N).
+//!
+//! # Keeping each g_k's relative accuracy
+//!
+//! The FFT's rounding is absolute: an output many decades below the largest
+//! of its square would lose every digit. Two measures keep each g_k to
+//! relative accuracy:
+//!
+//! 1. the inputs of a square are tilted by `e^{γ(m − m0)}`, γ the smaller
+//!    of the mean logarithmic decay rates of n over its two sides, and
+//!    scaled to a largest value of 1 (a convolution commutes with the tilt,
+//!    so the output is untilted exactly); an exponential tail becomes flat;
+//! 2. every square adds to each of its outputs the a-priori bound of its
+//!    FFT rounding, `4 ε log₂L Σ_r |c_r| (‖x_r‖₂‖y_r‖₁ + ‖x_r‖₁‖y_r‖₂)`
+//!    (untilted), and every g_k whose summed bound exceeds
+//!    [`FFT_RELATIVE_BOUND`] × |g_k| is recomputed by the direct sum
+//!    (counted in `Stats::direct_fallback_bins`).
+//!
+//! The tests compare the fft sums with the direct ones bin by bin, far tail
+//! included (`crates/ode/tests/discrete.rs`).
+
+use realfft::RealFftPlanner;
+use realfft::num_complex::Complex;
+use smolsed_kernel::{Kernel, SeparableForm};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// How the sums of the fully discrete equations are evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SumMethod {
+    /// `fft` on a fully discrete grid when the kernel has a separable form,
+    /// `tables` otherwise (hybrid grids, other kernels).
+    #[default]
+    Auto,
+    /// Every pair of masses, no tables (fully discrete grids only).
+    Direct,
+    /// Prefix-sum losses and FFT gains (fully discrete grids, separable kernels).
+    Fft,
+    /// The Galerkin pair tables of [`crate::Sectional`] (every grid, at most
+    /// [`smolsed_kernel::MAX_BINS`] bins).
+    Tables,
+}
+
+impl SumMethod {
+    /// Parses `auto`, `direct`, `fft` or `tables`.
+    pub fn from_name(name: &str) -> Result<Self, crate::OdeError> {
+        match name {
+            "auto" => Ok(Self::Auto),
+            "direct" => Ok(Self::Direct),
+            "fft" => Ok(Self::Fft),
+            "tables" => Ok(Self::Tables),
+            other => Err(crate::OdeError::InvalidOption(format!(
+                "unknown sum method '{other}' (expected auto, direct, fft or tables)"
+            ))),
+        }
+    }
+
+    /// Canonical name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::Direct => "direct",
+            Self::Fft => "fft",
+            Self::Tables => "tables",
+        }
+    }
+}
+
+/// Squares and triangles with at most this many pairs are summed directly.
+pub const DIRECT_BLOCK: usize = 96 * 96;
+
+/// A g_k whose accumulated FFT rounding bound exceeds this fraction of |g_k|
+/// is recomputed by the direct sum.
+pub const FFT_RELATIVE_BOUND: f64 = 1e-11;
+
+/// The separable form with its powers tabulated: `pow[e][m] = m^{exps[e]}`.
+#[derive(Debug, Clone)]
+struct Form {
+    /// `(c_r, index of p_r, index of q_r)`.
+    terms: Vec<(f64, usize, usize)>,
+    pow: Vec<Vec<f64>>,
+}
+
+/// The fully discrete equations on masses `1..=n`.
+#[derive(Debug)]
+pub(crate) struct Discrete {
+    n: usize,
+    fft: bool,
+    form: Option<Form>,
+    /// Dense K(i, j), `(n + 1)²`, for a kernel without a separable form.
+    table: Option<Vec<f64>>,
+    /// K(m, m) from the kernel itself (the diffsed form cancels to rounding there).
+    diag: Vec<f64>,
+    work: Mutex<Work>,
+    fallbacks: AtomicU64,
+}
+
+impl Clone for Discrete {
+    fn clone(&self) -> Self {
+        Discrete {
+            n: self.n,
+            fft: self.fft,
+            form: self.form.clone(),
+            table: self.table.clone(),
+            diag: self.diag.clone(),
+            work: Mutex::new(Work::default()),
+            fallbacks: AtomicU64::new(self.fallbacks.load(Ordering::Relaxed)),
+        }
+    }
+}
+
+#[derive(Default)]
+struct Work {
+    nn: Vec<f64>,
+    /// `f[e][m] = m^{e} n_m`.
+    f: Vec<Vec<f64>>,
+    /// `r[e][t] = f[e][n − t]` (the larger mass read forwards).
+    r: Vec<Vec<f64>>,
+    loss: Vec<f64>,
+    gain: Vec<f64>,
+    err: Vec<f64>,
+    planner: Option<RealFftPlanner<f64>>,
+    tilt: Vec<f64>,
+    xin: Vec<f64>,
+    spec_x: Vec<Vec<Complex<f64>>>,
+    spec_y: Vec<Vec<Complex<f64>>>,
+    acc: Vec<Complex<f64>>,
+    out: Vec<f64>,
+    scratch: Vec<Complex<f64>>,
+}
+
+impl std::fmt::Debug for Work {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Work")
+    }
+}
+
+/// `Σ a_i b_i` with eight independent partial sums (vectorised).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..8 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
+impl Discrete {
+    /// The equations on masses `1..=n` for `kernel`; `fft` asks for the fast
+    /// sums (the caller checked that the kernel is separable). A
+    /// non-separable kernel is tabulated densely (the caller bounds `n`).
+    pub(crate) fn new(n: usize, kernel: &dyn Kernel, fft: bool) -> Self {
+        let form = kernel.separable().map(|f| tabulate(&f, n));
+        assert!(
+            !fft || form.is_some(),
+            "the fft sums need a separable kernel"
+        );
+        let table = if form.is_none() {
+            let mut t = vec![0.0; (n + 1) * (n + 1)];
+            for i in 1..=n {
+                for j in i..=n {
+                    let k = kernel.rate(i as f64, j as f64);
+                    t[i * (n + 1) + j] = k;
+                    t[j * (n + 1) + i] = k;
+                }
+            }
+            Some(t)
+        } else {
+            None
+        };
+        let diag = (0..=n)
+            .map(|m| {
+                if m == 0 {
+                    0.0
+                } else {
+                    kernel.rate(m as f64, m as f64)
+                }
+            })
+            .collect();
+        Discrete {
+            n,
+            fft,
+            form,
+            table,
+            diag,
+            work: Mutex::new(Work::default()),
+            fallbacks: AtomicU64::new(0),
+        }
+    }
+
+    /// Number of masses.
+    pub(crate) fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the fft sums are in use.
+    pub(crate) fn uses_fft(&self) -> bool {
+        self.fft
+    }
+
+    /// Gains recomputed by the direct sum so far (FFT bound too large).
+    pub(crate) fn fallbacks(&self) -> u64 {
+        self.fallbacks.load(Ordering::Relaxed)
+    }
+
+    /// K(i, j) for masses i, j ≥ 1.
+    #[inline]
+    fn k(&self, i: usize, j: usize) -> f64 {
+        if i == j {
+            return self.diag[i];
+        }
+        match (&self.form, &self.table) {
+            (Some(f), _) => {
+                let (x, y) = if i < j { (i, j) } else { (j, i) };
+                f.terms
+                    .iter()
+                    .map(|&(c, p, q)| c * f.pow[p][x] * f.pow[q][y])
+                    .sum()
+            }
+            (None, Some(t)) => t[i * (self.n + 1) + j],
+            (None, None) => unreachable!("a kernel is either separable or tabulated"),
+        }
+    }
+
+    /// Right-hand side on the state layout of [`crate::Sectional`]
+    /// (`u[2(m−1)] = n_m`, odd slots zero, then sink number and mass).
+    pub(crate) fn rhs(&self, u: &[f64], du: &mut [f64]) {
+        let n = self.n;
+        assert_eq!(u.len(), 2 * (n + 1));
+        assert_eq!(du.len(), 2 * (n + 1));
+        let mut guard = self.work.lock().unwrap_or_else(|e| e.into_inner());
+        let w = &mut *guard;
+        w.nn.resize(n + 1, 0.0);
+        w.nn[0] = 0.0;
+        for m in 1..=n {
+            w.nn[m] = u[2 * (m - 1)];
+        }
+        w.loss.clear();
+        w.loss.resize(n + 1, 0.0);
+        w.gain.clear();
+        w.gain.resize(n + 1, 0.0);
+        if let Some(form) = &self.form {
+            self.fill_weighted(form, w);
+            if self.fft {
+                self.loss_prefix(form, w);
+                self.gain_fft(form, w);
+            } else {
+                self.loss_direct(w);
+                self.gain_direct_form(form, w);
+            }
+        } else {
+            self.loss_direct(w);
+            for k in 2..=n {
+                w.gain[k] = self.gain_table(&w.nn, k);
+            }
+        }
+        for m in 1..=n {
+            du[2 * (m - 1)] = w.gain[m] - w.nn[m] * w.loss[m];
+            du[2 * (m - 1) + 1] = 0.0;
+        }
+        let (sink_n, sink_m) = match (&self.form, self.fft) {
+            (Some(form), true) => self.sink_suffix(form, w),
+            _ => self.sink_direct(&w.nn),
+        };
+        du[2 * n] = sink_n;
+        du[2 * n + 1] = sink_m;
+    }
+
+    /// Number and mass rates into the sink, pair by pair: `i ≤ j`, `i + j > n`.
+    fn sink_direct(&self, nn: &[f64]) -> (f64, f64) {
+        let n = self.n;
+        let (mut sn, mut sm) = (0.0, 0.0);
+        for i in 1..=n {
+            for j in i.max(n + 1 - i)..=n {
+                let w = if i == j { 0.5 } else { 1.0 };
+                let r = w * self.k(i, j) * nn[i] * nn[j];
+                sn += r;
+                sm += (i + j) as f64 * r;
+            }
+        }
+        (sn, sm)
+    }
+
+    /// The same from suffix sums `S_e(m) = Σ_{j≥m} j^e n_j` and
+    /// `T_e(m) = Σ_{j≥m} j^{e+1} n_j`: each i's partners are `j ≥ max(i + 1, n + 1 − i)`
+    /// plus the diagonal pair when `2i > n`. Computed directly (not as the
+    /// collisions less the births) so that it is exactly zero when nothing
+    /// can leave and never carries the others' rounding.
+    fn sink_suffix(&self, form: &Form, w: &Work) -> (f64, f64) {
+        let n = self.n;
+        let ne = form.pow.len();
+        // sufs[e][m], m = 1..=n+1
+        let mut s1 = vec![vec![0.0; n + 2]; ne];
+        let mut s2 = vec![vec![0.0; n + 2]; ne];
+        for e in 0..ne {
+            for m in (1..=n).rev() {
+                s1[e][m] = s1[e][m + 1] + w.f[e][m];
+                s2[e][m] = s2[e][m + 1] + m as f64 * w.f[e][m];
+            }
+        }
+        let (mut sn, mut sm) = (0.0, 0.0);
+        for i in 1..=n {
+            let start = (i + 1).max(n + 1 - i);
+            if start <= n {
+                let (mut a, mut b) = (0.0, 0.0);
+                for &(c, p, q) in &form.terms {
+                    a += c * w.f[p][i] * s1[q][start];
+                    b += c * w.f[p][i] * s2[q][start];
+                }
+                sn += a;
+                sm += i as f64 * a + b;
+            }
+            if 2 * i > n {
+                let r = 0.5 * self.diag[i] * w.nn[i] * w.nn[i];
+                sn += r;
+                sm += 2.0 * i as f64 * r;
+            }
+        }
+        (sn, sm)
+    }
+
+    /// `f[e][m] = m^e n_m` and its reverse `r[e][t] = f[e][n − t]`.
+    fn fill_weighted(&self, form: &Form, w: &mut Work) {
+        let n = self.n;
+        let ne = form.pow.len();
+        w.f.resize_with(ne, Vec::new);
+        w.r.resize_with(ne, Vec::new);
+        for e in 0..ne {
+            let (f, r) = (&mut w.f[e], &mut w.r[e]);
+            f.resize(n + 1, 0.0);
+            r.resize(n + 1, 0.0);
+            for m in 0..=n {
+                f[m] = form.pow[e][m] * w.nn[m];
+            }
+            for t in 0..=n {
+                r[t] = f[n - t];
+            }
+        }
+    }
+
+    fn loss_direct(&self, w: &mut Work) {
+        for k in 1..=self.n {
+            let mut s = 0.0;
+            for j in 1..=self.n {
+                s += self.k(k, j) * w.nn[j];
+            }
+            w.loss[k] = s;
+        }
+    }
+
+    /// `L_k` from prefix sums `A_e(k) = Σ_{j<k} j^e n_j` and suffix sums
+    /// `B_e(k) = Σ_{j>k} j^e n_j`, each accumulated in its own direction.
+    fn loss_prefix(&self, form: &Form, w: &mut Work) {
+        let n = self.n;
+        let ne = form.pow.len();
+        let mut acc = vec![0.0; ne];
+        for k in 1..=n {
+            let mut s = 0.0;
+            for &(c, p, q) in &form.terms {
+                // j < k: j is the smaller mass
+                s += c * form.pow[q][k] * acc[p];
+            }
+            w.loss[k] = s;
+            for e in 0..ne {
+                acc[e] += w.f[e][k];
+            }
+        }
+        acc.iter_mut().for_each(|a| *a = 0.0);
+        for k in (1..=n).rev() {
+            let mut s = 0.0;
+            for &(c, p, q) in &form.terms {
+                s += c * form.pow[p][k] * acc[q];
+            }
+            w.loss[k] += s + self.diag[k] * w.nn[k];
+            for e in 0..ne {
+                acc[e] += w.f[e][k];
+            }
+        }
+    }
+
+    /// Σ over pairs `i0 ≤ i < i1`, `j = k − i`, `i < j`, of the separable
+    /// products, plus the diagonal term when `k` is even and `k/2` is in range.
+    #[inline]
+    fn antidiagonal(&self, form: &Form, w: &Work, k: usize, i0: usize, i1: usize) -> f64 {
+        // i < j ⇔ i < k/2 ⇔ i ≤ (k − 1)/2
+        let hi = i1.min(k.div_ceil(2));
+        if hi <= i0 {
+            return 0.0;
+        }
+        let n = self.n;
+        // j = k − i ⇒ r index n − k + i
+        let (a, b) = (i0, hi);
+        let mut s = 0.0;
+        for &(c, p, q) in &form.terms {
+            s += c * dot(&w.f[p][a..b], &w.r[q][n + a - k..n + b - k]);
+        }
+        s
+    }
+
+    fn diagonal_gain(&self, w: &Work, k: usize) -> f64 {
+        if k % 2 == 0 {
+            let h = k / 2;
+            0.5 * self.diag[h] * w.nn[h] * w.nn[h]
+        } else {
+            0.0
+        }
+    }
+
+    fn gain_direct_form(&self, form: &Form, w: &mut Work) {
+        for k in 2..=self.n {
+            let g = self.antidiagonal(form, w, k, 1, k) + self.diagonal_gain(w, k);
+            w.gain[k] = g;
+        }
+    }
+
+    fn gain_table(&self, nn: &[f64], k: usize) -> f64 {
+        let mut s = 0.0;
+        for i in 1..k.div_ceil(2) {
+            s += self.k(i, k - i) * nn[i] * nn[k - i];
+        }
+        if k % 2 == 0 {
+            let h = k / 2;
+            s += 0.5 * self.diag[h] * nn[h] * nn[h];
+        }
+        s
+    }
+
+    fn gain_fft(&self, form: &Form, w: &mut Work) {
+        let n = self.n;
+        w.err.clear();
+        w.err.resize(n + 1, 0.0);
+        if w.planner.is_none() {
+            w.planner = Some(RealFftPlanner::new());
+        }
+        self.triangle(form, w, 1, n + 1);
+        let mut fallbacks = 0;
+        for k in 2..=n {
+            w.gain[k] += self.diagonal_gain(w, k);
+            if w.err[k] > FFT_RELATIVE_BOUND * w.gain[k].abs() {
+                w.gain[k] = self.antidiagonal(form, w, k, 1, k) + self.diagonal_gain(w, k);
+                fallbacks += 1;
+            }
+        }
+        self.fallbacks.fetch_add(fallbacks, Ordering::Relaxed);
+    }
+
+    /// Pairs `lo ≤ i < j < hi` with `i + j ≤ n`.
+    fn triangle(&self, form: &Form, w: &mut Work, lo: usize, hi: usize) {
+        let n = self.n;
+        if hi <= lo + 1 || 2 * lo + 1 > n {
+            return;
+        }
+        let len = hi - lo;
+        if len * len / 2 <= DIRECT_BLOCK {
+            let kmax = (2 * hi - 3).min(n);
+            for k in (2 * lo + 1)..=kmax {
+                // i ≥ lo and j = k − i < hi ⇒ i > k − hi
+                let i0 = lo.max((k + 1).saturating_sub(hi));
+                w.gain[k] += self.antidiagonal(form, w, k, i0, hi);
+            }
+            return;
+        }
+        let mid = lo + len / 2;
+        self.square(form, w, lo, mid, mid, hi);
+        self.triangle(form, w, lo, mid);
+        self.triangle(form, w, mid, hi);
+    }
+
+    /// Pairs `i ∈ [i0, i1)`, `j ∈ [j0, j1)` (every i < j) with `i + j ≤ n`.
+    fn square(&self, form: &Form, w: &mut Work, i0: usize, i1: usize, j0: usize, j1: usize) {
+        let n = self.n;
+        if i0 + j0 > n {
+            return;
+        }
+        let j1 = j1.min(n + 1 - i0);
+        let (li, lj) = (i1 - i0, j1 - j0);
+        let k0 = i0 + j0;
+        let kmax = (i1 + j1 - 2).min(n);
+        if li * lj <= DIRECT_BLOCK || li.min(lj) < 16 {
+            for k in k0..=kmax {
+                let a = i0.max((k + 1).saturating_sub(j1));
+                let b = i1.min(k + 1 - j0);
+                if b > a {
+                    let mut s = 0.0;
+                    for &(c, p, q) in &form.terms {
+                        s += c * dot(&w.f[p][a..b], &w.r[q][n + a - k..n + b - k]);
+                    }
+                    w.gain[k] += s;
+                }
+            }
+            return;
+        }
+        // skip a square with nothing on one side
+        if w.nn[i0..i1].iter().all(|&v| v == 0.0) || w.nn[j0..j1].iter().all(|&v| v == 0.0) {
+            return;
+        }
+        let len = (li + lj - 1).next_power_of_two();
+        // tilt: the smaller of the two sides' mean logarithmic decay rates
+        // (that side becomes flat, the other still decays: every output is
+        // then as large as the FFT's rounding scale allows)
+        let decay = |a: usize, b: usize| -> f64 {
+            let first = (a..b).find(|&m| w.nn[m] > 0.0);
+            let last = (a..b).rev().find(|&m| w.nn[m] > 0.0);
+            match (first, last) {
+                (Some(x), Some(y)) if y > x => (w.nn[x].ln() - w.nn[y].ln()) / (y - x) as f64,
+                _ => 0.0,
+            }
+        };
+        let mut gamma = decay(i0, i1).min(decay(j0, j1));
+        gamma = gamma.clamp(0.0, 650.0 / len as f64);
+        w.tilt.resize(len, 0.0);
+        let step = gamma.exp();
+        let mut t = 1.0;
+        for (s, v) in w.tilt.iter_mut().enumerate() {
+            if s % 32 == 0 {
+                t = (gamma * s as f64).exp();
+            }
+            *v = t;
+            t *= step;
+        }
+        // scales so that each side's tilted n has largest value 1
+        let sx = w.nn[i0..i1]
+            .iter()
+            .zip(&w.tilt)
+            .map(|(v, t)| (v * t).abs())
+            .fold(0.0, f64::max);
+        let sy = w.nn[j0..j1]
+            .iter()
+            .zip(&w.tilt)
+            .map(|(v, t)| (v * t).abs())
+            .fold(0.0, f64::max);
+        if sx == 0.0 || sy == 0.0 {
+            return;
+        }
+        let half = len / 2 + 1;
+        let ne = form.pow.len();
+        let planner = w.planner.as_mut().expect("planner made in gain_fft");
+        let fwd = planner.plan_fft_forward(len);
+        let inv = planner.plan_fft_inverse(len);
+        w.spec_x.resize_with(ne, Vec::new);
+        w.spec_y.resize_with(ne, Vec::new);
+        w.xin.resize(len, 0.0);
+        w.scratch.resize(
+            fwd.get_scratch_len().max(inv.get_scratch_len()),
+            Complex::default(),
+        );
+        // norms of the tilted, scaled inputs: (‖·‖₁, ‖·‖₂) per exponent and side
+        let mut norm_x = vec![(0.0, 0.0); ne];
+        let mut norm_y = vec![(0.0, 0.0); ne];
+        let mut used_x = vec![false; ne];
+        let mut used_y = vec![false; ne];
+        for &(_, p, q) in &form.terms {
+            used_x[p] = true;
+            used_y[q] = true;
+        }
+        for (side, (start, count, scale)) in [(i0, li, sx), (j0, lj, sy)].into_iter().enumerate() {
+            for e in 0..ne {
+                if !(if side == 0 { used_x[e] } else { used_y[e] }) {
+                    continue;
+                }
+                let (mut l1, mut l2) = (0.0, 0.0);
+                for s in 0..len {
+                    let v = if s < count {
+                        w.f[e][start + s] * w.tilt[s] / scale
+                    } else {
+                        0.0
+                    };
+                    l1 += v.abs();
+                    l2 += v * v;
+                    w.xin[s] = v;
+                }
+                let spec = if side == 0 {
+                    &mut w.spec_x[e]
+                } else {
+                    &mut w.spec_y[e]
+                };
+                spec.resize(half, Complex::default());
+                fwd.process_with_scratch(&mut w.xin, spec, &mut w.scratch)
+                    .expect("buffer lengths match the plan");
+                if side == 0 {
+                    norm_x[e] = (l1, l2.sqrt());
+                } else {
+                    norm_y[e] = (l1, l2.sqrt());
+                }
+            }
+        }
+        w.acc.clear();
+        w.acc.resize(half, Complex::default());
+        let mut bound = 0.0;
+        for &(c, p, q) in &form.terms {
+            let (x, y) = (&w.spec_x[p], &w.spec_y[q]);
+            for ((a, xv), yv) in w.acc.iter_mut().zip(x).zip(y) {
+                *a += c * xv * yv;
+            }
+            bound += c.abs() * (norm_x[p].1 * norm_y[q].0 + norm_x[p].0 * norm_y[q].1);
+        }
+        w.acc[0].im = 0.0;
+        w.acc[half - 1].im = 0.0;
+        w.out.resize(len, 0.0);
+        inv.process_with_scratch(&mut w.acc, &mut w.out, &mut w.scratch)
+            .expect("buffer lengths match the plan");
+        let bound = 4.0 * f64::EPSILON * (len as f64).log2().max(1.0) * bound;
+        let norm = sx * sy / len as f64;
+        let bound_scale = sx * sy;
+        for k in k0..=kmax {
+            let s = k - k0;
+            let untilt = 1.0 / w.tilt[s];
+            w.gain[k] += w.out[s] * norm * untilt;
+            w.err[k] += bound * bound_scale * untilt;
+        }
+    }
+
+    /// Dense Jacobian, column-major over the whole state (`dim = 2(n + 1)`).
+    pub(crate) fn jacobian(&self, u: &[f64], jac: &mut [f64]) {
+        let n = self.n;
+        let d = 2 * (n + 1);
+        assert_eq!(jac.len(), d * d);
+        jac.fill(0.0);
+        let nn: Vec<f64> = (0..=n)
+            .map(|m| if m == 0 { 0.0 } else { u[2 * (m - 1)] })
+            .collect();
+        let mut krow = vec![0.0; n + 1];
+        for l in 1..=n {
+            for m in 1..=n {
+                krow[m] = self.k(l, m);
+            }
+            let col = 2 * (l - 1) * d;
+            let loss: f64 = (1..=n).map(|m| krow[m] * nn[m]).sum();
+            // gain of k = l + m from partner m: ∂g_k/∂n_l = K_lm n_m
+            for m in 1..=(n - l) {
+                jac[col + 2 * (l + m - 1)] += krow[m] * nn[m];
+            }
+            // loss: −δ_kl L_l − n_k K_kl
+            jac[col + 2 * (l - 1)] -= loss;
+            for k in 1..=n {
+                jac[col + 2 * (k - 1)] -= nn[k] * krow[k];
+            }
+            // the sink: partners m with l + m > n
+            let (mut sn, mut sm) = (0.0, 0.0);
+            for m in (n + 1 - l).max(1)..=n {
+                let r = krow[m] * nn[m];
+                sn += r;
+                sm += (l + m) as f64 * r;
+            }
+            jac[col + 2 * n] = sn;
+            jac[col + 2 * n + 1] = sm;
+        }
+    }
+}
+
+fn tabulate(form: &SeparableForm, n: usize) -> Form {
+    let exps = form.exponents();
+    let pow = exps
+        .iter()
+        .map(|&e| {
+            (0..=n)
+                .map(|m| {
+                    if m == 0 {
+                        0.0
+                    } else if e == 0.0 {
+                        1.0
+                    } else if e == 1.0 {
+                        m as f64
+                    } else {
+                        (m as f64).powf(e)
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let idx = |v: f64| exps.iter().position(|&e| e == v).expect("exponent listed");
+    Form {
+        terms: form
+            .terms
+            .iter()
+            .map(|t| (t.coef, idx(t.p), idx(t.q)))
+            .collect(),
+        pow,
+    }
+}

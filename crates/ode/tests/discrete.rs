@@ -1,0 +1,339 @@
+//! The fully discrete sums (direct and fft) against references computed
+//! here from the kernel's own `rate`: the right-hand side bin by bin on
+//! states spanning hundreds of decades, whole runs against the exact
+//! solutions of the constant, sum and product kernels (far tail included),
+//! the fft run against the direct run and the pair tables, the Jacobian
+//! against finite differences, and the size guards.
+
+mod common;
+use common::*;
+use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
+use smolsed_ode::{
+    Init, Method, OdeError, Outputs, Scheme, Sectional, Solution, SolverOptions, SumMethod,
+    solve_from_init,
+};
+use std::sync::Arc;
+
+fn discrete(m: u64) -> GridSpec {
+    GridSpec {
+        exact_below: m,
+        bins_per_decade: 10,
+        max_mass: Some(m as f64),
+    }
+}
+
+fn kernels() -> Vec<BuiltinKernel> {
+    vec![
+        BuiltinKernel::Constant,
+        BuiltinKernel::Sum,
+        BuiltinKernel::Product,
+        BuiltinKernel::diffsed(0.55, None).unwrap(),
+        BuiltinKernel::diffsed(0.3, Some(2.5)).unwrap(),
+    ]
+}
+
+/// Gains, losses and the sinks' rates summed pair by pair from `rate`.
+fn reference(kernel: &dyn Kernel, nn: &[f64]) -> (Vec<f64>, Vec<f64>, f64, f64) {
+    let n = nn.len() - 1;
+    let (mut gain, mut loss) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+    let (mut sink_n, mut sink_m) = (0.0, 0.0);
+    for i in 1..=n {
+        for j in i..=n {
+            let w = if i == j { 0.5 } else { 1.0 };
+            let r = w * kernel.rate(i as f64, j as f64) * nn[i] * nn[j];
+            if i + j <= n {
+                gain[i + j] += r;
+            } else {
+                sink_n += r;
+                sink_m += (i + j) as f64 * r;
+            }
+            loss[i] += kernel.rate(i as f64, j as f64) * nn[j];
+            if i != j {
+                loss[j] += kernel.rate(i as f64, j as f64) * nn[i];
+            }
+        }
+    }
+    (gain, loss, sink_n, sink_m)
+}
+
+/// A state from `n(m)` on masses 1..=n in the solver's layout.
+fn state(n: usize, f: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>) {
+    let mut u = vec![0.0; 2 * (n + 1)];
+    let mut nn = vec![0.0; n + 1];
+    for m in 1..=n {
+        nn[m] = f(m as f64);
+        u[2 * (m - 1)] = nn[m];
+    }
+    (u, nn)
+}
+
+/// Every bin's rate within 1e-9 of its gain and loss scale, on states whose
+/// counts fall through 100–300 decades (an exponential tail, a steep
+/// Gaussian front, a power law with a cut-off), for both fully discrete
+/// sums and every built-in kernel, at sizes where the fft sums use several
+/// levels of squares.
+#[test]
+fn discrete_sums_match_the_pairwise_reference_bin_by_bin() {
+    let n = 1500;
+    let profiles: Vec<(&str, Box<dyn Fn(f64) -> f64>)> = vec![
+        ("exponential", Box::new(|m: f64| 0.3 * (-0.4 * m).exp())),
+        (
+            "steep front",
+            Box::new(|m: f64| (-(m / 40.0).powi(2) - 0.05 * m).exp()),
+        ),
+        (
+            "power law, cut off",
+            Box::new(|m: f64| 1e-2 * m.powf(-1.5) * (-m / 300.0).exp()),
+        ),
+    ];
+    for kernel in kernels() {
+        let kern: Arc<dyn Kernel> = Arc::new(kernel);
+        let grid = MassGrid::new(discrete(n as u64), n as f64).unwrap();
+        for sums in [SumMethod::Direct, SumMethod::Fft] {
+            let sys =
+                Sectional::with_sums(grid.clone(), kern.clone(), Scheme::Galerkin, sums).unwrap();
+            assert_eq!(sys.sums(), sums);
+            for (name, f) in &profiles {
+                let (u, nn) = state(n, f);
+                let (gain, loss, sink_n, sink_m) = reference(kernel_ref(&kern), &nn);
+                let mut du = vec![0.0; u.len()];
+                sys.rhs(&u, &mut du);
+                let mut worst = 0.0f64;
+                for k in 1..=n {
+                    let scale = gain[k].abs() + (nn[k] * loss[k]).abs();
+                    if scale < 1e-300 {
+                        continue;
+                    }
+                    let want = gain[k] - nn[k] * loss[k];
+                    worst = worst.max((du[2 * (k - 1)] - want).abs() / scale);
+                }
+                assert!(
+                    worst <= 1e-9,
+                    "{kernel:?} {sums:?} {name}: worst relative error {worst:.2e}"
+                );
+                let total: f64 = (1..=n).map(|k| nn[k] * loss[k]).sum();
+                let mass: f64 = (1..=n).map(|k| k as f64 * nn[k] * loss[k]).sum();
+                assert!(
+                    (du[2 * n] - sink_n).abs() <= 1e-12 * total,
+                    "{kernel:?} {name} sink"
+                );
+                assert!(
+                    (du[2 * n + 1] - sink_m).abs() <= 1e-12 * mass,
+                    "{kernel:?} {name} sink mass"
+                );
+            }
+        }
+    }
+}
+
+fn kernel_ref(k: &Arc<dyn Kernel>) -> &dyn Kernel {
+    k.as_ref()
+}
+
+fn run_with(
+    kernel: BuiltinKernel,
+    m: u64,
+    init: Init,
+    outputs: Outputs,
+    sums: SumMethod,
+    method: Method,
+    rtol: f64,
+    atol: f64,
+) -> Solution {
+    let kern: Arc<dyn Kernel> = Arc::new(kernel);
+    let mut opt = SolverOptions::defaults(1.0);
+    opt.method = method;
+    opt.rtol = rtol;
+    opt.atol = atol;
+    opt.sums = sums;
+    solve_from_init(
+        discrete(m),
+        kern,
+        Scheme::Galerkin,
+        init,
+        1.0,
+        &outputs,
+        &opt,
+        |_, _| {},
+    )
+    .unwrap()
+}
+
+/// The fft sums on 1024 masses against the exact discrete solutions, bin by
+/// bin down to n_k = 1e-30 (25–30 decades below the peak), at times when
+/// the mass past 1024 is below 1e-30 (so the cap does not matter).
+#[test]
+fn fft_sums_match_the_exact_solutions_through_the_far_tail() {
+    let n = 1024usize;
+    let lnf = ln_factorials(n);
+    let rtol = 1e-10;
+    for (exact, times) in [
+        (Exact::Constant, vec![1.0, 4.0]),
+        (Exact::Sum, vec![0.5, 1.0]),
+        (Exact::Product, vec![0.2, 0.4]),
+    ] {
+        let sol = run_with(
+            exact.kernel(),
+            n as u64,
+            Init::Monodisperse,
+            Outputs::Times(times),
+            SumMethod::Fft,
+            Method::Dopri54,
+            rtol,
+            1e-45,
+        );
+        assert_eq!(sol.system.sums(), SumMethod::Fft);
+        assert!(
+            sol.max_mass_drift <= 1e-12,
+            "{exact:?} drift {}",
+            sol.max_mass_drift
+        );
+        for snap in &sol.snapshots {
+            let (mut worst, mut bins, mut smallest) = (0.0f64, 0, f64::INFINITY);
+            for k in 1..=n {
+                let e = exact.density(k, snap.t, 1.0, &lnf);
+                if e > 1e-30 {
+                    let got = snap.state[2 * (k - 1)];
+                    worst = worst.max((got / e - 1.0).abs());
+                    bins += 1;
+                    smallest = smallest.min(e);
+                }
+            }
+            eprintln!(
+                "{exact:?} t = {}: {bins} bins down to {smallest:.1e}, worst relative error {worst:.2e}",
+                snap.t
+            );
+            assert!(bins > 50);
+            assert!(
+                worst <= 1e-7,
+                "{exact:?} t = {}: worst relative error {worst:.3e} over {bins} bins",
+                snap.t
+            );
+        }
+    }
+}
+
+/// diffsed α = 0.55 from rods on 256 masses to t = 4 (mass past the top
+/// well above rounding): the fft run against the direct run bin by bin at 1e-6
+/// for every n_k > 1e-30, and the direct run against the pair tables (the
+/// Galerkin tables, built from `rate` by quadrature) on the same grid.
+#[test]
+fn fft_run_matches_the_direct_run_and_the_tables() {
+    let kernel = BuiltinKernel::diffsed(0.55, None).unwrap();
+    let outputs = Outputs::Times(vec![1.0, 2.5, 4.0]);
+    let runs: Vec<Solution> = [SumMethod::Fft, SumMethod::Direct, SumMethod::Tables]
+        .into_iter()
+        .map(|sums| {
+            run_with(
+                kernel,
+                256,
+                Init::Rods,
+                outputs.clone(),
+                sums,
+                Method::Dopri54,
+                1e-9,
+                1e-32,
+            )
+        })
+        .collect();
+    for r in &runs {
+        assert!(r.max_mass_drift <= 1e-12, "drift {}", r.max_mass_drift);
+    }
+    let compare = |a: &Solution, b: &Solution, what: &str| {
+        for (sa, sb) in a.snapshots.iter().zip(&b.snapshots) {
+            let (mut worst, mut bins) = (0.0f64, 0);
+            for k in 0..256 {
+                let (x, y) = (sa.state[2 * k], sb.state[2 * k]);
+                if y > 1e-30 {
+                    worst = worst.max((x / y - 1.0).abs());
+                    bins += 1;
+                }
+            }
+            eprintln!("{what} t = {}: {bins} bins, worst {worst:.2e}", sa.t);
+            assert!(worst <= 1e-6, "{what} t = {}: {worst:.3e}", sa.t);
+        }
+    };
+    compare(&runs[0], &runs[1], "fft against direct");
+    compare(&runs[1], &runs[2], "direct against tables");
+    let lost = runs[0].system.lost(&runs[0].snapshots[2].state).1;
+    assert!(lost > 1e-9, "the cap must matter in this test: {lost:e}");
+}
+
+/// The discrete Jacobian against central differences of the right-hand side.
+#[test]
+fn discrete_jacobian_matches_finite_differences() {
+    let n = 40;
+    for kernel in kernels() {
+        let kern: Arc<dyn Kernel> = Arc::new(kernel);
+        let grid = MassGrid::new(discrete(n as u64), n as f64).unwrap();
+        for sums in [SumMethod::Direct, SumMethod::Fft] {
+            let sys =
+                Sectional::with_sums(grid.clone(), kern.clone(), Scheme::Galerkin, sums).unwrap();
+            let (u, _) = state(n, |m| 0.2 * (-0.15 * m).exp());
+            let d = sys.dim();
+            let mut jac = vec![0.0; d * d];
+            sys.jacobian(&u, &mut jac);
+            let (mut fp, mut fm) = (vec![0.0; d], vec![0.0; d]);
+            for c in (0..d).step_by(2) {
+                // the rate is quadratic in n: central differences are exact but for rounding
+                let h = 1e-3 * u[c].abs().max(1e-8);
+                let (mut up, mut um) = (u.clone(), u.clone());
+                up[c] += h;
+                um[c] -= h;
+                sys.rhs(&up, &mut fp);
+                sys.rhs(&um, &mut fm);
+                for r in 0..d {
+                    let fd = (fp[r] - fm[r]) / (2.0 * h);
+                    let an = jac[c * d + r];
+                    assert!(
+                        (fd - an).abs() <= 1e-6 * (fd.abs() + an.abs()) + 1e-12,
+                        "{kernel:?} {sums:?} ∂f{r}/∂u{c}: {an} against {fd}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// What cannot be done is refused before anything large is allocated.
+#[test]
+fn discrete_size_guards() {
+    let kern: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+    let opt = |method, sums| {
+        let mut o = SolverOptions::defaults(1.0);
+        o.method = method;
+        o.sums = sums;
+        o
+    };
+    let go = |spec: GridSpec, o: SolverOptions| {
+        solve_from_init(
+            spec,
+            kern.clone(),
+            Scheme::Galerkin,
+            Init::Rods,
+            1.0,
+            &Outputs::Times(vec![1e-3]),
+            &o,
+            |_, _| {},
+        )
+    };
+    let msg = |r: Result<Solution, OdeError>| match r {
+        Err(OdeError::InvalidOption(m)) => m,
+        other => panic!("expected a refusal, got {:?}", other.map(|s| s.stats)),
+    };
+    let m = msg(go(discrete(5000), opt(Method::Rodas4, SumMethod::Auto)));
+    assert!(m.contains("dense") && m.contains("10002"), "{m}");
+    let m = msg(go(discrete(5000), opt(Method::Dopri54, SumMethod::Tables)));
+    assert!(m.contains("pair tables"), "{m}");
+    let hybrid = GridSpec {
+        exact_below: 16,
+        bins_per_decade: 20,
+        max_mass: None,
+    };
+    let m = msg(go(hybrid, opt(Method::Dopri54, SumMethod::Fft)));
+    assert!(m.contains("fully discrete"), "{m}");
+    // 5000 masses without tables is fine with the explicit method
+    let sol = go(discrete(5000), opt(Method::Dopri54, SumMethod::Auto)).unwrap();
+    assert_eq!(sol.system.sums(), SumMethod::Fft);
+    assert_eq!(sol.system.n_pairs(), 0);
+}
