@@ -433,7 +433,7 @@ impl Discrete {
     }
 
     fn diagonal_gain(&self, w: &Work, k: usize) -> f64 {
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             let h = k / 2;
             0.5 * self.diag[h] * w.nn[h] * w.nn[h]
         } else {
@@ -453,7 +453,7 @@ impl Discrete {
         for i in 1..k.div_ceil(2) {
             s += self.k(i, k - i) * nn[i] * nn[k - i];
         }
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             let h = k / 2;
             s += 0.5 * self.diag[h] * nn[h] * nn[h];
         }

@@ -33,6 +33,8 @@ pub struct RunMeta {
 }
 
 /// The engine-specific part of `run.json`.
+// one value per run, read and written once: the size of the largest variant costs nothing
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "engine", rename_all = "lowercase")]
 pub enum EngineMeta {
