@@ -33,6 +33,8 @@ pub struct RunMeta {
 }
 
 /// The engine-specific part of `run.json`.
+// one value per run, read and written once: the size of the largest variant costs nothing
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "engine", rename_all = "lowercase")]
 pub enum EngineMeta {
@@ -194,8 +196,13 @@ pub struct GridInfo {
     pub top: f64,
     /// Length of the state vector.
     pub unknowns: usize,
-    /// Cell pairs the right-hand side visits.
+    /// Cell pairs of the pair tables the right-hand side visits (0 with the
+    /// fully discrete sums).
     pub cell_pairs: usize,
+    /// Mass pairs `i ≤ j`, `i + j ≤ N`, of the fully discrete gains (0 with
+    /// the tables; absent in older runs).
+    #[serde(default)]
+    pub mass_pairs: usize,
 }
 
 /// The integrator used and its work counters.
@@ -211,7 +218,12 @@ pub struct SolverInfo {
     /// Absolute tolerance.
     #[serde(deserialize_with = "super::nan_if_null")]
     pub atol: f64,
-    /// Steps, rejections, RHS and Jacobian evaluations, wall times.
+    /// How the collision sums were evaluated: `tables`, `direct` or `fft`
+    /// (absent in older runs, which all used the tables).
+    #[serde(default)]
+    pub sums: Option<String>,
+    /// Steps, rejections, RHS and Jacobian evaluations, wall times, gains
+    /// the fft sums recomputed directly.
     pub stats: Stats,
 }
 
