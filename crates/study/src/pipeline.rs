@@ -886,7 +886,10 @@ mod tests {
         let (fit, trust) = tail_part(&curve(1.5, -0.74), 1.0, w, NO_FLOOR);
         assert!((fit.unwrap().delta + 0.74).abs() < 0.02);
         assert!(!trust.ok && trust.fitted);
-        assert!(trust.reasons[0].contains("δ = -0.740 ≤ 0"), "{trust:?}");
+        assert!(
+            trust.reasons[0].contains("≤ 0: the tail must be cut off"),
+            "{trust:?}"
+        );
     }
 
     #[test]
