@@ -71,6 +71,7 @@ def run(
     scheme: Optional[str] = None,
     rtol: Optional[float] = None,
     atol: Optional[float] = None,
+    discrete_sums: Optional[str] = None,
 ) -> Run:
     """Integrates the rate equations (``smolsed run``).
 
@@ -112,6 +113,10 @@ def run(
         ``"galerkin"`` or ``"fixed-pivot"``. [galerkin]
     rtol, atol
         Tolerances of the integrator. [1e-6, 1e-12 × n0]
+    discrete_sums
+        How a fully discrete grid (``exact_below`` ≥ ``max_mass``) sums its
+        pairs: ``"auto"``, ``"direct"``, ``"fft"`` or ``"tables"``. [auto:
+        fft for a separable built-in kernel, else the pair tables]
     """
     return _core.run_ode(_given(locals()))
 

@@ -261,6 +261,7 @@ fn options(
             "scheme" => o.scheme = Some(value.extract()?),
             "rtol" => o.rtol = Some(value.extract()?),
             "atol" => o.atol = Some(value.extract()?),
+            "discrete_sums" => o.discrete_sums = Some(value.extract()?),
             "particles" => o.particles = Some(value.extract()?),
             "runs" => o.runs = Some(value.extract()?),
             "seed" => o.seed = Some(non_negative(&value, "seed")?),

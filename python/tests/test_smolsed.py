@@ -81,6 +81,17 @@ def test_options_are_the_cli_flags(tmp_path):
     assert_same_table(r.distribution, tmp_path / "c" / "distribution.csv")
 
 
+def test_discrete_sums_are_the_cli_flag(tmp_path):
+    cli("run", "--kernel", "sum", "--init", "monodisperse", "--exact-below", "300", "--max-mass", "300",
+        "--times", "0.5", "--discrete-sums", "direct", "--out", str(tmp_path / "c"))
+    r = smolsed.run(kernel="sum", init="monodisperse", exact_below=300, max_mass=300, times=[0.5],
+                    discrete_sums="direct")
+    assert_same_table(r.distribution, tmp_path / "c" / "distribution.csv")
+    assert r.parameters["solver"]["sums"] == "direct"
+    with pytest.raises(ValueError, match="discrete_sums"):
+        smolsed.run(discrete_sums="magic")
+
+
 def test_mc_with_the_same_seed_is_the_cli_mc(tmp_path):
     cli("mc", "--particles", "4000", "--runs", "3", "--seed", "7", "--s-values", "3,8",
         "--out", str(tmp_path / "c"))

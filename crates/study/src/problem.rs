@@ -402,8 +402,8 @@ impl KernelSetup {
 /// applies — both warn (stderr and run.json); an ODE run on a growing grid
 /// that then loses mass to ever larger clusters stops with a message naming
 /// `--max-mass`, and the Monte Carlo's finite N plays that cap's role.
-pub fn instant_gelation(kernel: &BuiltinKernel) -> Option<String> {
-    let BuiltinKernel::Diffsed { alpha, df } = *kernel else {
+pub fn instant_gelation(kernel: &KernelChoice) -> Option<String> {
+    let Some(&kernel @ BuiltinKernel::Diffsed { alpha, df }) = kernel.builtin() else {
         return None;
     };
     let nu = kernel.nu();
