@@ -185,7 +185,7 @@ impl Sectional {
                 let sums = Self::resolve(grid, kernel, requested);
                 if sums == SumMethod::Tables && grid.len() > smolsed_kernel::MAX_BINS {
                     return bad(format!(
-                        "the pair tables for {} bins would exceed the limit of {} bins (they grow as bins²; a fully discrete grid with a separable kernel needs none)",
+                        "the grid would have {} bins, more than the limit of {} for the pair tables (they grow as bins²; a fully discrete grid with a separable kernel needs none)",
                         grid.len(),
                         smolsed_kernel::MAX_BINS
                     ));
