@@ -5,7 +5,7 @@
 # built. Arguments are passed to pytest.
 set -euo pipefail
 cd "$(dirname "$0")"
-cargo test --release --workspace
+cargo test --profile ci --workspace
 python_tests() {
   local venv="${SMOLSED_VENV:-.venv}"
   if [ ! -x "$venv/bin/python" ]; then
@@ -15,6 +15,6 @@ python_tests() {
   "$venv/bin/python" -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.21" "pytest>=7" "matplotlib>=3.5"
   # the extension is built by maturin in a target directory of its own
   CARGO_TARGET_DIR="$PWD/target/python" "$venv/bin/python" -m pip install --quiet ./python
-  SMOLSED_BIN="$PWD/target/release/smolsed" "$venv/bin/python" -m pytest -q python/tests "$@"
+  SMOLSED_BIN="$PWD/target/ci/smolsed" "$venv/bin/python" -m pytest -q python/tests "$@"
 }
 python_tests "$@"

@@ -1,7 +1,8 @@
 """The Python package against the CLI, exact solutions and bad input.
 
-The CLI binary is the repository's release build (``cargo build --release``
-or ``cargo test --release`` makes it); ``SMOLSED_BIN`` overrides its path.
+The CLI binary is the one ``./test.sh`` builds (``target/ci/smolsed``, or
+``target/release/smolsed`` from ``cargo build --release``); ``SMOLSED_BIN``
+overrides its path.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ import smolsed
 
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(os.environ.get("SMOLSED_BIN", ROOT / "target" / "release" / "smolsed"))
+if "SMOLSED_BIN" not in os.environ and not BIN.exists():
+    BIN = ROOT / "target" / "ci" / "smolsed"
 
 
 def cli(*args: str, check: bool = True) -> subprocess.CompletedProcess:
@@ -322,7 +325,8 @@ def test_ctrl_c_stops_a_long_run_within_a_second(tmp_path):
         "import smolsed, sys, time\n"
         "print('started', flush=True)\n"
         "try:\n"
-        "    smolsed.run(s_values=[1e9], rtol=1e-10)\n"
+        # about 18 s on a free core (450 MB): long enough on any machine
+        "    smolsed.run(s_values=[1e11], bins_per_decade=80, rtol=1e-10)\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted', time.time(), flush=True)\n"
         "    sys.exit(7)\n"
