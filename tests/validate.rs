@@ -8,17 +8,7 @@
 mod common;
 use common::smolsed;
 
-const CASES: [&str; 9] = [
-    "exact",
-    "convergence",
-    "ode-vs-mc",
-    "df-alpha",
-    "tau-alpha",
-    "phi-shape",
-    "aspect",
-    "rods-rosettes",
-    "appendix",
-];
+use smolsed_study::validate::CASES;
 
 #[test]
 fn quick_validation_holds_every_claim_expected_to_hold() {

@@ -17,7 +17,7 @@ pub struct AnalyzeArgs {
 /// The fit windows, `lo:hi` each.
 #[derive(Debug, Clone, Default, Args)]
 pub struct WindowArgs {
-    /// Window of x = m/s for τ, `lo:hi` [default: x from 3/s to 10⁻², the paper's x ≤ 10⁻² without the initial masses 1 and 2; 3/s to 30/s when s < 3000 leaves less than a decade].
+    /// Window of x = m/s for τ, `lo:hi` [default: x from 6/s to max(10⁻², 60/s): a decade of mass from 6, past the comb of the 1:2 start; τ is also fitted over the window family (ends ×1…2, ×0.71…1.41) for its systematic error].
     #[arg(long, allow_hyphen_values = true)]
     pub tau_window: Option<String>,
     /// Window of x for the tail fit φ ~ x^-θ e^-δx [default: 1:5].
@@ -26,7 +26,7 @@ pub struct WindowArgs {
     /// Window of x where the collapse of the output times is measured [default: 0.1:3].
     #[arg(long, allow_hyphen_values = true)]
     pub collapse_window: Option<String>,
-    /// Mass window for the fractal dimension from clusters.csv, `lo:hi` [default: 10 to a tenth of the largest mass].
+    /// Mass window for the fractal dimension from clusters.csv, `lo:hi` [default: the five factor-2 mass bins at the large-mass end whose local d_f is known to ±0.3, from m = 10 up; shifted by one bin for the systematic error].
     #[arg(long, allow_hyphen_values = true)]
     pub df_window: Option<String>,
 }
@@ -104,6 +104,17 @@ pub fn print(dir: &std::path::Path, a: &Analysis) {
         e.tau_window[1],
         e.tau_bins
     );
+    if e.tau_sys.is_finite() {
+        println!(
+            "                systematic ± {} over {} windows; one bin moves it by at most {}; paper's recipe (x ≤ 10⁻², all outputs): {} ± {} ({} bins)",
+            num(e.tau_sys),
+            e.tau_windows.len(),
+            num(e.tau_max_bin_shift),
+            num(e.tau_paper_recipe),
+            num(e.tau_paper_recipe_err),
+            e.tau_paper_recipe_bins
+        );
+    }
     trust_line(&e.tau_trust);
     match (e.x_max, e.small_x_shape.as_str()) {
         (Some(x), _) => println!("  small x       bell-shaped, maximum at x = {x:.3e}"),
@@ -164,16 +175,24 @@ pub fn print(dir: &std::path::Path, a: &Analysis) {
         e.df_error_is_bootstrap,
     ) {
         println!(
-            "  fractal dim.  d_f = {df:.4} ± {err:.4}   (m in [{}, {}], {bins} bins, {runs} runs{})",
+            "  fractal dim.  d_f = {df:.4} ± {err:.4}   (m in [{:.4e}, {:.4e}], {bins} bins, {runs} runs{})",
             w[0],
             w[1],
             if boot { ", bootstrap" } else { "" }
         );
+        if let (Some(sys), Some(chi2)) = (e.df_sys, e.df_local_chi2) {
+            println!(
+                "                systematic ± {sys:.4} (window shifted by one factor-2 bin); local d_f χ²/point {chi2:.2} in the window"
+            );
+        }
     } else if e.df_trust.is_some() {
         println!("  fractal dim.  d_f = none");
     }
     if let Some(t) = &e.df_trust {
         trust_line(t);
+    }
+    if let Some(f) = e.largest_fraction {
+        println!("  largest       the largest cluster holds {f:.4} of a run's mass");
     }
     let written = a.files();
     println!("wrote {} in {}", written.join(", "), dir.display());

@@ -53,9 +53,11 @@ pub struct ScanArgs {
     /// (mc) Initial clusters per run.
     #[arg(long, allow_negative_numbers = true)]
     pub particles: Option<i64>,
-    /// (particles) Primary particles per run.
+    /// (particles) Primary particles per run: one value for every point, or
+    /// a list N1,N2,… (or a range) to scan the size — points
+    /// `alpha-A-nN`, a `monomers` column in summary.csv.
     #[arg(long, allow_negative_numbers = true)]
-    pub monomers: Option<i64>,
+    pub monomers: Option<String>,
     /// (particles) rods or rosettes.
     #[arg(long)]
     pub monomer: Option<String>,
@@ -108,6 +110,22 @@ fn parse_range(text: &str, name: &str) -> Result<Vec<f64>, StudyError> {
     }
 }
 
+/// [`values`] that must all be positive integers.
+fn integers(text: &str, name: &str) -> Result<Vec<u64>, StudyError> {
+    values(text, name)?
+        .into_iter()
+        .map(|v| {
+            if v >= 1.0 && v.fract() == 0.0 {
+                Ok(v as u64)
+            } else {
+                Err(usage(format!(
+                    "--{name} values must be positive integers, got {v}"
+                )))
+            }
+        })
+        .collect()
+}
+
 fn parse_shard(text: &str) -> Result<(usize, usize), StudyError> {
     let bad = || usage(format!("--shard must be i/n with 0 ≤ i < n, got '{text}'"));
     let (i, n) = text.split_once('/').ok_or_else(bad)?;
@@ -128,7 +146,7 @@ impl ScanArgs {
             runs: self.ensemble.runs,
             seed: self.ensemble.seed,
             particles: self.particles,
-            monomers: self.monomers,
+            monomers: None,
             monomer: self.monomer.clone(),
             ..Default::default()
         }
@@ -144,21 +162,23 @@ impl ScanArgs {
         let bins = self
             .bins_per_decade
             .as_deref()
-            .map(|b| {
-                values(b, "bins-per-decade")?
-                    .into_iter()
-                    .map(|v| {
-                        if v >= 1.0 && v.fract() == 0.0 {
-                            Ok(v as u64)
-                        } else {
-                            Err(usage(format!(
-                                "--bins-per-decade values must be positive integers, got {v}"
-                            )))
-                        }
-                    })
-                    .collect::<Result<Vec<u64>, StudyError>>()
-            })
+            .map(|b| integers(b, "bins-per-decade"))
             .transpose()?;
+        let sizes = self
+            .monomers
+            .as_deref()
+            .map(|m| integers(m, "monomers"))
+            .transpose()?;
+        // one size is an option shared by every point (names unchanged),
+        // several are an axis
+        let mut options = self.options();
+        let monomers = match sizes {
+            Some(v) if v.len() == 1 => {
+                options.monomers = Some(v[0] as i64);
+                None
+            }
+            other => other,
+        };
         let shard = self.shard.as_deref().map(parse_shard).transpose()?;
         let windows = Windows {
             tau: self
@@ -173,7 +193,7 @@ impl ScanArgs {
                 .transpose()?,
             ..Default::default()
         };
-        Scan::new(engine, alpha, df, bins, self.options(), windows, shard)
+        Scan::new(engine, alpha, df, bins, monomers, options, windows, shard)
     }
 }
 

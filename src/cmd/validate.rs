@@ -11,7 +11,7 @@ use std::path::PathBuf;
 /// Flags of `smolsed validate`.
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
-    /// A case (exact, convergence, ode-vs-mc, df-alpha, tau-alpha, phi-shape, aspect, rods-rosettes, appendix) or all.
+    /// A case (exact, convergence, ode-vs-mc, df-alpha, tau-alpha, phi-shape, aspect, rods-rosettes, appendix, tau-s, finite-size, bell) or all.
     pub name: String,
     /// Reduced sizes (what CI runs, seconds for all cases).
     #[arg(long)]

@@ -148,7 +148,7 @@ fn window_points(bins: &[MassBin], window: (f64, f64)) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn fit_bins(bins: &[MassBin], window: (f64, f64)) -> Option<(f64, f64, usize)> {
+pub(crate) fn fit_bins(bins: &[MassBin], window: (f64, f64)) -> Option<(f64, f64, usize)> {
     let pts = window_points(bins, window);
     let f = fit_line(&pts)?;
     (f.slope > 0.0).then(|| (1.0 / f.slope, f.slope_err / (f.slope * f.slope), pts.len()))
@@ -228,6 +228,28 @@ fn bootstrap_sd(
     window: (f64, f64),
     resamples: usize,
 ) -> f64 {
+    let values: Vec<f64> = resampled_bins(records, runs, resamples)
+        .iter()
+        .filter_map(|bins| fit_bins(bins, window).map(|f| f.0))
+        .collect();
+    sample_sd(&values)
+}
+
+/// The sample standard deviation (n − 1).
+fn sample_sd(values: &[f64]) -> f64 {
+    let k = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / k;
+    (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (k - 1.0)).sqrt()
+}
+
+/// The factor-2 mass bins of `resamples` bootstrap resamples of whole runs
+/// (seeded, so reproducible): a resample draws `runs.len()` runs with
+/// replacement and bins their clusters together.
+fn resampled_bins(
+    records: &[ClusterRecord],
+    runs: &[usize],
+    resamples: usize,
+) -> Vec<Vec<MassBin>> {
     // each run's bin sums once; a resample adds the sums of the runs it
     // draws (binned from the smallest mass of the resample, as bin_by_mass
     // would, which is the smallest overall unless no drawn run holds it)
@@ -245,41 +267,76 @@ fn bootstrap_sd(
         .map(|(_, own)| bin_sums(own.iter(), m0, 2.0))
         .collect();
     let mut rng = SplitMix64(0x5eed_d1f5);
-    let mut values = Vec::with_capacity(resamples);
-    for _ in 0..resamples {
-        let picks: Vec<usize> = (0..runs.len())
-            .map(|_| (rng.next() % runs.len() as u64) as usize)
-            .collect();
-        let sample_m0 = picks
-            .iter()
-            .map(|&p| per_run[p].0)
-            .fold(f64::INFINITY, f64::min);
-        let bins = if sample_m0 == m0 {
-            let mut total = BinSums::new();
-            for &p in &picks {
-                for (&k, &(a, b, c, n)) in &sums[p] {
-                    let e = total.entry(k).or_insert((0.0, 0.0, 0.0, 0));
-                    e.0 += a;
-                    e.1 += b;
-                    e.2 += c;
-                    e.3 += n;
-                }
-            }
-            bins_from(&total, m0, 2.0)
-        } else {
-            let sample: Vec<ClusterRecord> = picks
-                .iter()
-                .flat_map(|&p| per_run[p].1.iter().cloned())
+    (0..resamples)
+        .map(|_| {
+            let picks: Vec<usize> = (0..runs.len())
+                .map(|_| (rng.next() % runs.len() as u64) as usize)
                 .collect();
-            bin_by_mass(&sample, 2.0)
-        };
-        if let Some((d, _, _)) = fit_bins(&bins, window) {
-            values.push(d);
+            let sample_m0 = picks
+                .iter()
+                .map(|&p| per_run[p].0)
+                .fold(f64::INFINITY, f64::min);
+            if sample_m0 == m0 {
+                let mut total = BinSums::new();
+                for &p in &picks {
+                    for (&k, &(a, b, c, n)) in &sums[p] {
+                        let e = total.entry(k).or_insert((0.0, 0.0, 0.0, 0));
+                        e.0 += a;
+                        e.1 += b;
+                        e.2 += c;
+                        e.3 += n;
+                    }
+                }
+                bins_from(&total, m0, 2.0)
+            } else {
+                let sample: Vec<ClusterRecord> = picks
+                    .iter()
+                    .flat_map(|&p| per_run[p].1.iter().cloned())
+                    .collect();
+                bin_by_mass(&sample, 2.0)
+            }
+        })
+        .collect()
+}
+
+/// The local d_f of [`local_df`] with errors from a bootstrap over whole
+/// runs (`resamples` resamples) instead of the bins' standard errors.
+/// Clusters of one run are not independent — a large cluster's parents
+/// and their parents are records too — so the bins' errors understate the
+/// scatter of the local d_f; runs are independent. With fewer than two
+/// runs it is [`local_df`].
+pub fn local_df_bootstrap(records: &[ClusterRecord], resamples: usize) -> Vec<LocalDf> {
+    let base = local_df(&bin_by_mass(records, 2.0));
+    let mut runs: Vec<usize> = records.iter().map(|r| r.run).collect();
+    runs.sort_unstable();
+    runs.dedup();
+    if runs.len() < 2 || resamples < 2 {
+        return base;
+    }
+    let mut draws: Vec<Vec<f64>> = vec![Vec::new(); base.len()];
+    for bins in resampled_bins(records, &runs, resamples) {
+        for l in local_df(&bins) {
+            // the same pair of bins: geometric means of their masses agree
+            // to within the resample's shift of the bins' mean masses
+            if let Some(k) = base
+                .iter()
+                .position(|b| (b.m.ln() - l.m.ln()).abs() < 0.5 * std::f64::consts::LN_2)
+            {
+                draws[k].push(l.df);
+            }
         }
     }
-    let k = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / k;
-    (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (k - 1.0)).sqrt()
+    base.iter()
+        .zip(draws)
+        .map(|(b, d)| LocalDf {
+            df_err: if d.len() >= 2 {
+                sample_sd(&d)
+            } else {
+                f64::NAN
+            },
+            ..*b
+        })
+        .collect()
 }
 
 /// A small, portable PRNG for the bootstrap (Steele et al. 2014).

@@ -19,7 +19,7 @@ impl Window {
     }
 }
 
-fn in_window<'a>(
+pub(crate) fn in_window<'a>(
     points: &'a [ScalingPoint],
     w: Window,
 ) -> impl Iterator<Item = &'a ScalingPoint> + 'a {

@@ -112,6 +112,102 @@ pub fn run_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
     if !with.is_empty() {
         figs.extend(engine_figures(dir, with)?);
     }
+    let runs: Vec<(String, PathBuf)> = std::iter::once(dir.to_path_buf())
+        .chain(with.iter().cloned())
+        .map(|d| {
+            let m: RunMeta = crate::run_dir::read_json(&d.join("run.json"))?;
+            Ok((m.label(), d))
+        })
+        .collect::<Result<_>>()?;
+    figs.extend(equal_terms_figures(&runs, "")?);
+    Ok(figs)
+}
+
+/// One series per run of `file`'s columns `(x, y, error)` (runs without
+/// the file are left out; rows with a NaN y too).
+fn per_run_series(runs: &[(String, PathBuf)], file: &str, cols: [&str; 3]) -> Result<Vec<Series>> {
+    let mut out = Vec::new();
+    for (label, d) in runs {
+        let path = d.join(file);
+        if !path.is_file() {
+            continue;
+        }
+        let rows = read_columns(&path, &cols, &[])?;
+        out.push(Series::new(
+            label.clone(),
+            Mark::ErrorBars,
+            rows.iter()
+                .filter(|r| r[1].is_finite())
+                .map(|r| [r[0], r[1], r[2]])
+                .collect(),
+        ));
+    }
+    Ok(out)
+}
+
+/// τ(s) over the same mass window (`tau_s.csv`), and for particle runs the
+/// largest cluster's mass fraction against s and the local d_f, of every
+/// run in `runs` on one figure each: the runs compared on equal terms
+/// (engines at the same s and window; sizes of a finite-size scan).
+/// `prefix` starts the figures' names.
+pub(crate) fn equal_terms_figures(runs: &[(String, PathBuf)], prefix: &str) -> Result<Vec<Figure>> {
+    for (_, d) in runs {
+        if !analysis_is_current(d) {
+            analyse_first(d)?;
+        }
+    }
+    let mut figs = Vec::new();
+    let mut tau = per_run_series(runs, "tau_s.csv", ["s", "tau", "tau_err"])?;
+    if !tau.is_empty() {
+        tau.push(Series::new(
+            "paper (simulation, s = 20 … 400): 1.6 ± 0.1",
+            Mark::ErrorBars,
+            vec![[400.0, 1.6, 0.1]],
+        ));
+        figs.push(Figure {
+            name: format!("{prefix}tau_s"),
+            title: format!(
+                "τ against s, fitted over m ∈ [{}, {}] at every output",
+                crate::pipeline::TAU_MASS_LO,
+                10.0 * crate::pipeline::TAU_MASS_LO
+            ),
+            x_label: "s = M₂ / M₁".into(),
+            y_label: "τ".into(),
+            log_x: true,
+            log_y: false,
+            series: tau,
+        });
+    }
+    let largest = per_run_series(
+        runs,
+        "largest.csv",
+        ["s", "largest_fraction", "largest_fraction_se"],
+    )?;
+    if !largest.is_empty() {
+        figs.push(Figure {
+            name: format!("{prefix}largest"),
+            title: "Largest cluster's share of a run's mass against s".into(),
+            x_label: "s = M₂ / M₁".into(),
+            y_label: "largest cluster mass / run mass".into(),
+            log_x: true,
+            log_y: true,
+            series: largest,
+        });
+    }
+    if runs.len() > 1 {
+        let local = per_run_series(runs, "fractal.csv", ["m", "df", "df_err"])?;
+        if local.len() > 1 {
+            figs.push(Figure {
+                name: format!("{prefix}local_df"),
+                title: "Local fractal dimension against mass, every run".into(),
+                x_label: "mass m (total rod length)".into(),
+                y_label: "fractal dimension".into(),
+                log_x: true,
+                log_y: false,
+                series: local,
+            });
+        }
+    }
     Ok(figs)
 }
 
@@ -471,6 +567,20 @@ fn engine_figures(dir: &Path, with: &[PathBuf]) -> Result<Vec<Figure>> {
 pub fn scan_figures(dir: &Path) -> Result<Vec<Figure>> {
     let scan = read_json(&dir.join("scan.json"))?;
     let engine = scan["engine"].as_str().unwrap_or("");
+    let mut figs = Vec::new();
+    // a finite-size scan: every point's τ(s), largest cluster and local d_f
+    // on one figure each
+    if scan["monomers"].is_array() {
+        let points: Vec<(String, PathBuf)> = scan["points"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|p| p.as_str())
+            .map(|p| (p.to_string(), dir.join(p)))
+            .filter(|(_, d)| d.join("point.json").is_file())
+            .collect();
+        figs.extend(equal_terms_figures(&points, "finite_size_")?);
+    }
     let rows = read_columns(
         &dir.join("summary.csv"),
         &["alpha", "df", "df_err", "tau", "tau_err", "tau_predicted"],
@@ -484,7 +594,6 @@ pub fn scan_figures(dir: &Path) -> Result<Vec<Figure>> {
     }
     let a0 = rows.iter().map(|r| r[0]).fold(f64::INFINITY, f64::min);
     let a1 = rows.iter().map(|r| r[0]).fold(f64::NEG_INFINITY, f64::max);
-    let mut figs = Vec::new();
     // 3. d_f against α (fig. 4)
     let theory: Vec<[f64; 3]> = (0..=200)
         .map(|k| {

@@ -11,9 +11,10 @@ use crate::trust::{
 };
 use serde::{Deserialize, Serialize};
 use smolsed_analysis::{
-    DfFit, Distribution, GrowthFit, LocalDf, ScalingPoint, SmallXShape, TailFit, TauFit, Window,
-    bin_by_mass, collapse_spread, cumulative_tail, fit_df, fit_growth, fit_tail, fit_tau,
-    linear_size_collapse, local_df, local_slopes, predicted_tau, scaling_moment, small_x_shape,
+    DfAsymptote, Distribution, GrowthFit, LocalDf, ScalingPoint, SmallXShape, TailFit, TauFit,
+    TauSensitivity, Window, collapse_spread, cumulative_tail, fit_df_asymptotic, fit_growth,
+    fit_tail, fit_tau, fit_tau_pooled, largest_fraction, linear_size_collapse, local_df_bootstrap,
+    local_slopes, predicted_tau, scaling_moment, small_x_shape, tau_sensitivity,
 };
 use std::path::Path;
 
@@ -22,18 +23,32 @@ use std::path::Path;
 pub const ASPECT_D_MIN: f64 = 5.0;
 /// Bootstrap resamples of whole runs for the error of d_f.
 pub const DF_RESAMPLES: usize = 200;
+/// The default τ window in mass, `[TAU_MASS_LO, 10 TAU_MASS_LO]` (x = m/s;
+/// its top end is raised to x = 10⁻² once s passes 6000). Measured on
+/// 4 × 250 000 rods at α = 0.55: masses below 6 still hold the comb of
+/// the 1 : 2 start (mass 4 under, 5 over the trend), and a window starting
+/// at 3, 4 or 5 gives τ = 1.75, 1.63, 1.68 at s = 400, against 1.61 and
+/// 1.59 starting at 6 or 8 (validation/README.md, "τ and d_f on equal
+/// terms").
+pub const TAU_MASS_LO: f64 = 6.0;
+/// The largest d_f systematic error (window shifted by one factor-2 bin)
+/// of a trusted d_f: the paper's own ±0.1.
+pub const DF_SYS_MAX: f64 = 0.1;
 
 /// The fit windows; `None` takes the default.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Windows {
-    /// x = m/s for τ [3/s to 10⁻², the paper's x ≤ 10⁻² without the initial
-    /// masses 1 and 2; 3/s to 30/s when that leaves less than a decade].
+    /// x = m/s for τ [6/s to max(10⁻², 60/s): a decade of mass from 6, past
+    /// the comb the 1 : 2 start leaves at the smallest masses, up to the
+    /// paper's x ≤ 10⁻² once s ≥ 6000].
     pub tau: Option<Window>,
     /// x for the tail φ ~ x^−θ e^−δx [1 to 5].
     pub tail: Option<Window>,
     /// x where the collapse of the outputs is measured [0.1 to 3].
     pub collapse: Option<Window>,
-    /// Mass window of the fractal dimension [10 to a tenth of the largest mass].
+    /// Mass window of the fractal dimension [five factor-2 bins at the
+    /// large-mass end whose local d_f is determined to ±0.3, from m = 10
+    /// up: `smolsed_analysis::asymptotic_df_window`].
     pub df: Option<Window>,
 }
 
@@ -90,6 +105,30 @@ pub struct Exponents {
     /// Whether τ can be trusted, and why not.
     #[serde(default)]
     pub tau_trust: Trust,
+    /// Systematic error of τ: the largest change over the window family
+    /// (`smolsed_analysis::TAU_FAMILY_LO` × `TAU_FAMILY_HI` scalings of
+    /// the window's ends).
+    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    pub tau_sys: f64,
+    /// The family: `[lo, hi, τ, τ_err, bins]` of each window.
+    #[serde(default)]
+    pub tau_windows: Vec<[f64; 5]>,
+    /// The largest change of τ when one bin of the window is left out.
+    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    pub tau_max_bin_shift: f64,
+    /// x of that bin.
+    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    pub tau_max_bin_x: f64,
+    /// The paper's recipe (fig. 2): one least-squares fit of ln φ against
+    /// ln x to the bins of every output overlaid, x ≤ 10⁻².
+    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    pub tau_paper_recipe: f64,
+    /// Its standard error from the residuals.
+    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    pub tau_paper_recipe_err: f64,
+    /// Bins (of all outputs) it fitted.
+    #[serde(default)]
+    pub tau_paper_recipe_bins: usize,
     /// `power-law` or `bell`.
     pub small_x_shape: String,
     /// Position of the maximum of a bell-shaped φ.
@@ -152,6 +191,14 @@ pub struct Exponents {
     /// Whether the prediction can be trusted, and why not.
     #[serde(default)]
     pub tau_predicted_trust: Trust,
+    /// p_ν = ∫ x^ν φ dx at the last output (μ < 0).
+    #[serde(default)]
+    pub p_nu: Option<f64>,
+    /// Where the bell-shaped φ of μ < 0 should peak, x_m = (w τ / p_ν)^{1/μ}
+    /// with τ = `tau_predicted` (paper §IV, after eq. 12); compare it with
+    /// the smallest x the run resolves, 1/s.
+    #[serde(default)]
+    pub x_m_predicted: Option<f64>,
     /// RMS spread of ln φ between the outputs over `collapse_window`.
     #[serde(deserialize_with = "crate::run_dir::nan_if_null")]
     pub collapse_spread: f64,
@@ -176,6 +223,21 @@ pub struct Exponents {
     pub df_runs: Option<usize>,
     /// Whether `df_err` is a bootstrap over runs.
     pub df_error_is_bootstrap: Option<bool>,
+    /// Systematic error of d_f: the largest change when the window moves
+    /// down by one factor-2 bin or loses its first or last bin.
+    #[serde(default)]
+    pub df_sys: Option<f64>,
+    /// Those windows and their d_f: `[lo, hi, d_f]`.
+    #[serde(default)]
+    pub df_shifted: Option<Vec<[f64; 3]>>,
+    /// χ² per point of the local d_f inside the window about d_f (≈ 1:
+    /// stable within its errors; ≫ 1: still drifting).
+    #[serde(default)]
+    pub df_local_chi2: Option<f64>,
+    /// Mass of the largest cluster at the last output as a fraction of
+    /// a run's mass, mean over runs (particles; near 1: runaway).
+    #[serde(default)]
+    pub largest_fraction: Option<f64>,
     /// Whether d_f can be trusted, and why not (particles).
     #[serde(default)]
     pub df_trust: Option<Trust>,
@@ -263,6 +325,41 @@ pub struct Analysis {
     pub aspect: Option<Vec<AspectBin>>,
     /// The linear-size collapse (`linear_size.csv`) when a d_f is known.
     pub linear_size: Option<Vec<LinearSize>>,
+    /// τ of every output over the same mass window (`tau_s.csv`).
+    pub tau_s: Vec<TauAtS>,
+    /// The largest cluster's mass fraction at every output
+    /// (`largest.csv`, particles).
+    pub largest: Option<Vec<LargestAt>>,
+}
+
+/// τ of one output over the mass window `[TAU_MASS_LO, 10 TAU_MASS_LO]`
+/// (x from 6/s to 60/s): τ(s) at fixed mass, the form in which runs of
+/// both engines and any sizes compare on equal terms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TauAtS {
+    /// Time.
+    pub t: f64,
+    /// s.
+    pub s: f64,
+    /// τ (NaN where the output has fewer than 3 bins there).
+    pub tau: f64,
+    /// Its standard error.
+    pub tau_err: f64,
+    /// Bins fitted.
+    pub bins: usize,
+}
+
+/// The largest cluster at one output (particles).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LargestAt {
+    /// Time.
+    pub t: f64,
+    /// s.
+    pub s: f64,
+    /// Its mass over a run's mass, mean over runs.
+    pub fraction: f64,
+    /// Standard error over runs (NaN for one run).
+    pub fraction_se: f64,
 }
 
 /// The scaling curves of every output, with the engine's own moments.
@@ -288,11 +385,11 @@ pub fn curves(run: &RunData) -> Result<(Vec<Distribution>, Vec<Curve>)> {
 /// The fit windows in effect at the last output's s (the defaults where
 /// `windows` gives none): `(tau, tail, collapse)`.
 fn resolved_windows(windows: &Windows, s_last: f64) -> (Window, Window, Window) {
-    // the paper's x ≤ 10⁻² without the initial masses 1 and 2, widened to a
-    // decade of mass when s is too small for that
+    // a decade of mass past the initial masses' comb, or the paper's
+    // x ≤ 10⁻² from there when s is large enough
     let tau = windows.tau.unwrap_or(Window {
-        lo: 3.0 / s_last,
-        hi: 1e-2f64.max(30.0 / s_last),
+        lo: TAU_MASS_LO / s_last,
+        hi: 1e-2f64.max(10.0 * TAU_MASS_LO / s_last),
     });
     let tail = windows.tail.unwrap_or(Window { lo: 1.0, hi: 5.0 });
     let collapse = windows.collapse.unwrap_or(Window { lo: 0.1, hi: 3.0 });
@@ -337,8 +434,8 @@ fn tau_part(
     regime: TauRegime,
     x_max: Option<f64>,
     defaulted: bool,
-) -> (Option<TauFit>, Trust) {
-    let fit = match fit_tau(&last.points, w) {
+) -> (Option<(TauFit, TauSensitivity)>, Trust) {
+    let (fit, sens) = match tau_sensitivity(&last.points, w) {
         Ok(f) => f,
         Err(e) => return (None, Trust::failed(e.to_string())),
     };
@@ -354,7 +451,7 @@ fn tau_part(
     if w.hi > SMALL_X_MAX {
         let young = if defaulted {
             format!(
-                " (the default window, 3/s to 30/s at s = {:.4}: the run ends too early for a small-x window; run to larger s)",
+                " (the default window, 6/s to 60/s at s = {:.4}: the run ends too early for a small-x window; run to larger s)",
                 last.s
             )
         } else {
@@ -380,7 +477,14 @@ fn tau_part(
     if !fit.tau_err.is_finite() {
         reasons.push("no error estimate".into());
     }
-    (Some(fit), Trust::checked(reasons))
+    let total = fit.tau_err.hypot(sens.sys);
+    if sens.max_bin_shift > total {
+        reasons.push(format!(
+            "leaving out the bin at x = {:.3e} moves τ by {:.3}, more than its error {:.3} (residuals ⊕ window family)",
+            sens.max_bin_x, sens.max_bin_shift, total
+        ));
+    }
+    (Some((fit, sens)), Trust::checked(reasons))
 }
 
 /// The small-x shape over `[τ window's lo, max(0.1, its hi)]` with its trust.
@@ -512,6 +616,29 @@ fn predicted_part(
     (p_lambda, tau_pred, Trust::checked(reasons))
 }
 
+/// `(p_ν, x_m)` of a kernel with μ < 0: p_ν = ∫ x^ν φ dx at the last
+/// output and the bell's predicted maximum x_m = (w τ / p_ν)^{1/μ} (paper
+/// §IV, after eq. 12).
+fn bell_part(
+    run: &RunData,
+    last: &Curve,
+    growth: Option<&GrowthFit>,
+    tau_pred: f64,
+    regime: TauRegime,
+) -> Option<(f64, f64)> {
+    if regime != TauRegime::MuNegative {
+        return None;
+    }
+    let Some(smolsed_kernel::BuiltinKernel::Diffsed { alpha, df }) = run.meta.kernel() else {
+        return None;
+    };
+    let e = smolsed_analysis::theory::diffsed_exponents(*alpha, *df);
+    let g = growth?;
+    let p_nu = scaling_moment(&last.points, e.nu);
+    let x_m = (g.w * tau_pred / p_nu).powf(1.0 / e.mu);
+    x_m.is_finite().then_some((p_nu, x_m))
+}
+
 /// The collapse spread of every output over `w`, with its trust.
 fn collapse_part(curves: &[Curve], w: Window) -> (Option<(f64, usize)>, Trust) {
     let points: Vec<Vec<ScalingPoint>> = curves.iter().map(|c| c.points.clone()).collect();
@@ -530,7 +657,7 @@ fn collapse_part(curves: &[Curve], w: Window) -> (Option<(f64, usize)>, Trust) {
 /// What the cluster records and projections of a particle run give: d_f
 /// with its trust, the local d_f, the aspect table and its large-D mean.
 struct Geometry {
-    fractal: Option<DfFit>,
+    fractal: Option<DfAsymptote>,
     df_trust: Option<Trust>,
     local: Option<Vec<LocalDf>>,
     aspect_table: Option<Vec<AspectBin>>,
@@ -549,9 +676,10 @@ fn geometry(run: &RunData, window: Option<Window>) -> Geometry {
         return g;
     };
     let records = p.clusters.records();
-    g.local = Some(local_df(&bin_by_mass(&records, 2.0)));
-    match fractal_dimension(&records, window) {
-        Ok(fit) => {
+    match fit_df_asymptotic(&records, window.map(|w| (w.lo, w.hi)), DF_RESAMPLES) {
+        Ok((asym, local)) => {
+            g.local = Some(local);
+            let fit = asym.fit;
             let mut reasons = Vec::new();
             if fit.bins < DF_MIN_BINS {
                 reasons.push(format!(
@@ -571,10 +699,19 @@ fn geometry(run: &RunData, window: Option<Window>) -> Geometry {
                     fit.df, fit.df_err
                 ));
             }
-            g.fractal = Some(fit);
+            if asym.sys > DF_SYS_MAX {
+                reasons.push(format!(
+                    "d_f moves by {:.3} when its window shifts by one factor-2 bin (more than ±{DF_SYS_MAX}): the local d_f has not settled over m ∈ [{:.3e}, {:.3e}]",
+                    asym.sys, fit.window.0, fit.window.1
+                ));
+            }
+            g.fractal = Some(asym);
             g.df_trust = Some(Trust::checked(reasons));
         }
-        Err(e) => g.df_trust = Some(Trust::failed(e.to_string())),
+        Err(e) => {
+            g.local = Some(local_df_bootstrap(&records, DF_RESAMPLES));
+            g.df_trust = Some(Trust::failed(e.to_string()));
+        }
     }
     if !p.projections.is_empty() {
         let (table, large) = aspect_ratio(&p.projections.d_max, &p.projections.aspect);
@@ -628,24 +765,43 @@ pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
         EngineMeta::Particles(_) => TauRegime::MuZero,
     };
 
-    let (shape, shape_trust) = shape_part(last, tau_w);
+    // the shape is told over the small-x window of the previous default
+    // (from mass 3), which the comb cannot turn into a maximum, unless a τ
+    // window is given
+    let shape_w = windows.tau.unwrap_or(Window {
+        lo: 3.0 / last.s,
+        hi: 1e-2f64.max(30.0 / last.s),
+    });
+    let (shape, shape_trust) = shape_part(last, shape_w);
     let x_max = match shape {
         Some(SmallXShape::Bell { x_max }) => Some(x_max),
         _ => None,
     };
-    let (tau, tau_trust) = tau_part(last, m1, tau_w, floor, regime, x_max, windows.tau.is_none());
+    let (tau_both, tau_trust) =
+        tau_part(last, m1, tau_w, floor, regime, x_max, windows.tau.is_none());
+    let tau = tau_both.as_ref().map(|t| t.0);
+    let sens = tau_both.map(|t| t.1);
+    let point_sets: Vec<&[ScalingPoint]> = curves.iter().map(|c| c.points.as_slice()).collect();
+    let recipe = fit_tau_pooled(&point_sets, Window { lo: 0.0, hi: 1e-2 }).ok();
+    let tau_s = tau_at_s(&curves);
+    let largest = largest_part(run, &curves);
     let (tail, tail_trust) = tail_part(last, m1, tail_w, floor);
     let (growth, growth_trust) = growth_part(run);
     let (p_lambda, tau_pred, pred_trust) =
         predicted_part(run, last, growth.as_ref(), &growth_trust, regime);
     let (collapse, collapse_trust) = collapse_part(&curves, coll_w);
+    let bell = bell_part(run, last, growth.as_ref(), tau_pred, regime);
     let geo = geometry(run, windows.df);
     // d_f for the linear-size distribution: measured, else the kernel's
-    let size_df = geo.fractal.map(|f| f.df).or_else(|| run.meta.kernel_df());
+    let size_df = geo
+        .fractal
+        .as_ref()
+        .map(|f| f.fit.df)
+        .or_else(|| run.meta.kernel_df());
     let linear_size = size_df.map(|df| linear_sizes(&dists, &curves, df));
 
     let nan = f64::NAN;
-    let fractal = geo.fractal;
+    let fractal = geo.fractal.as_ref().map(|a| a.fit);
     let exponents = Exponents {
         engine: run.meta.engine_name().into(),
         t: last.t,
@@ -655,6 +811,18 @@ pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
         tau_window: [tau_w.lo, tau_w.hi],
         tau_bins: tau.map_or(0, |f| f.n),
         tau_trust,
+        tau_sys: sens.as_ref().map_or(nan, |s| s.sys),
+        tau_windows: sens.as_ref().map_or(Vec::new(), |s| {
+            s.family
+                .iter()
+                .map(|f| [f.window.lo, f.window.hi, f.tau, f.tau_err, f.n as f64])
+                .collect()
+        }),
+        tau_max_bin_shift: sens.as_ref().map_or(nan, |s| s.max_bin_shift),
+        tau_max_bin_x: sens.as_ref().map_or(nan, |s| s.max_bin_x),
+        tau_paper_recipe: recipe.map_or(nan, |f| f.tau),
+        tau_paper_recipe_err: recipe.map_or(nan, |f| f.tau_err),
+        tau_paper_recipe_bins: recipe.map_or(0, |f| f.n),
         small_x_shape: shape.map_or("unknown", |s| s.name()).into(),
         x_max,
         small_x_shape_trust: shape_trust,
@@ -676,6 +844,8 @@ pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
         tau_predicted_regime: regime.name().into(),
         tau_predicted_applies: regime.applies().into(),
         tau_predicted_trust: pred_trust,
+        p_nu: bell.map(|b| b.0),
+        x_m_predicted: bell.map(|b| b.1),
         collapse_spread: collapse.map_or(nan, |c| c.0),
         collapse_window: [coll_w.lo, coll_w.hi],
         collapse_grid_points: collapse.map_or(0, |c| c.1),
@@ -687,6 +857,13 @@ pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
         df_bins: fractal.map(|f| f.bins),
         df_runs: fractal.map(|f| f.runs),
         df_error_is_bootstrap: fractal.map(|f| f.bootstrap),
+        df_sys: geo.fractal.as_ref().map(|a| a.sys),
+        df_shifted: geo
+            .fractal
+            .as_ref()
+            .map(|a| a.shifted.iter().map(|&((lo, hi), d)| [lo, hi, d]).collect()),
+        df_local_chi2: geo.fractal.as_ref().map(|a| a.local_chi2),
+        largest_fraction: largest.as_ref().and_then(|l| l.last()).map(|l| l.fraction),
         df_trust: geo.df_trust,
         linear_size_df: size_df,
         aspect_ratio: geo.aspect.map(|a| a.0),
@@ -700,21 +877,59 @@ pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
         local_df: geo.local,
         aspect: geo.aspect_table,
         linear_size,
+        tau_s,
+        largest,
     })
 }
 
-/// d_f fitted over `window` (default 10 to a tenth of the largest mass)
-/// with bootstrap errors over runs.
-fn fractal_dimension(
-    records: &[smolsed_analysis::ClusterRecord],
-    window: Option<Window>,
-) -> std::result::Result<DfFit, String> {
-    let m_max = records.iter().map(|r| r.mass).fold(0.0, f64::max);
-    let w = window.unwrap_or(Window {
-        lo: 10.0,
-        hi: (m_max / 10.0).max(20.0),
-    });
-    fit_df(records, (w.lo, w.hi), DF_RESAMPLES).map_err(|e| e.to_string())
+/// τ of every output over the mass window `[TAU_MASS_LO, 10 TAU_MASS_LO]`.
+fn tau_at_s(curves: &[Curve]) -> Vec<TauAtS> {
+    curves
+        .iter()
+        .map(|c| {
+            let w = Window {
+                lo: TAU_MASS_LO / c.s,
+                hi: 10.0 * TAU_MASS_LO / c.s,
+            };
+            let f = fit_tau(&c.points, w).ok();
+            TauAtS {
+                t: c.t,
+                s: c.s,
+                tau: f.map_or(f64::NAN, |f| f.tau),
+                tau_err: f.map_or(f64::NAN, |f| f.tau_err),
+                bins: f.map_or(0, |f| f.n),
+            }
+        })
+        .collect()
+}
+
+/// The largest cluster's mass fraction at every output of a particle run
+/// (from clusters.csv: a cluster's mass in rod length, the run's mass
+/// 1.5 × monomers × the mass unit).
+fn largest_part(run: &RunData, curves: &[Curve]) -> Option<Vec<LargestAt>> {
+    let p = run.particles.as_ref()?;
+    let EngineMeta::Particles(m) = &run.meta.engine else {
+        return None;
+    };
+    let c = &p.clusters;
+    let records: Vec<(usize, f64, f64)> = (0..c.run.len())
+        .map(|k| (c.run[k], c.t[k], c.mass[k]))
+        .collect();
+    let total = 1.5 * m.parameters.monomers as f64 * m.parameters.mass_unit;
+    let times: Vec<f64> = curves.iter().map(|c| c.t).collect();
+    let f = largest_fraction(&records, m.parameters.runs, &times, total);
+    Some(
+        curves
+            .iter()
+            .zip(f)
+            .map(|(c, (fraction, fraction_se))| LargestAt {
+                t: c.t,
+                s: c.s,
+                fraction,
+                fraction_se,
+            })
+            .collect(),
+    )
 }
 
 /// D_w/D in factor-2 bins of D, and the large-D mean `(mean, se, n)` over
@@ -805,6 +1020,36 @@ impl Analysis {
                 Ok(())
             })?;
         }
+        write_atomic(dir, "tau_s.csv", |w| {
+            writeln!(w, "t,s,x_lo,x_hi,tau,tau_err,bins")?;
+            for r in &self.tau_s {
+                writeln!(
+                    w,
+                    "{:.12e},{:.12e},{:.12e},{:.12e},{:.6e},{:.6e},{}",
+                    r.t,
+                    r.s,
+                    TAU_MASS_LO / r.s,
+                    10.0 * TAU_MASS_LO / r.s,
+                    r.tau,
+                    r.tau_err,
+                    r.bins
+                )?;
+            }
+            Ok(())
+        })?;
+        if let Some(l) = &self.largest {
+            write_atomic(dir, "largest.csv", |w| {
+                writeln!(w, "t,s,largest_fraction,largest_fraction_se")?;
+                for r in l {
+                    writeln!(
+                        w,
+                        "{:.12e},{:.12e},{:.6e},{:.6e}",
+                        r.t, r.s, r.fraction, r.fraction_se
+                    )?;
+                }
+                Ok(())
+            })?;
+        }
         write_atomic(dir, "scaling.csv", |w| {
             writeln!(w, "t,s,x,phi")?;
             for c in &self.curves {
@@ -829,6 +1074,10 @@ impl Analysis {
         v.extend(["local_slope.csv", "cumulative.csv"]);
         if self.linear_size.is_some() {
             v.push("linear_size.csv");
+        }
+        v.push("tau_s.csv");
+        if self.largest.is_some() {
+            v.push("largest.csv");
         }
         v.extend(["scaling.csv", "exponents.json"]);
         v

@@ -69,6 +69,10 @@ pub struct Scan {
     pub df: Option<Vec<f64>>,
     /// The bins per decade of the points (ODE, MC), if scanned.
     pub bins_per_decade: Option<Vec<u64>>,
+    /// The monomers per run of the points (particles), if scanned: a
+    /// finite-size scan.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub monomers: Option<Vec<u64>>,
     /// The engine's options shared by every point.
     pub options: RunOptions,
     /// The analysis windows of every point.
@@ -90,6 +94,8 @@ pub struct Point {
     pub df: Option<f64>,
     /// Bins per decade, if scanned.
     pub bins: Option<u64>,
+    /// Monomers per run, if scanned.
+    pub monomers: Option<u64>,
 }
 
 /// A point's summary row, stored as its `point.json`.
@@ -105,6 +111,9 @@ pub struct Row {
     pub df_err: Option<f64>,
     /// Bins per decade of the grid.
     pub bins_per_decade: Option<u64>,
+    /// Monomers per run (particles).
+    #[serde(default)]
+    pub monomers: Option<u64>,
     /// τ.
     pub tau: Option<f64>,
     /// Its error.
@@ -137,16 +146,19 @@ pub struct Row {
 }
 
 /// The columns of `summary.csv`, in order.
-pub const SUMMARY_HEADER: &str = "point,alpha,df,df_err,bins_per_decade,tau,tau_err,small_x_shape,theta,delta,lambda_growth,tau_predicted,collapse_spread,aspect_ratio,aspect_ratio_err,wall_seconds,note,doubtful";
+pub const SUMMARY_HEADER: &str = "point,alpha,df,df_err,bins_per_decade,monomers,tau,tau_err,small_x_shape,theta,delta,lambda_growth,tau_predicted,collapse_spread,aspect_ratio,aspect_ratio_err,wall_seconds,note,doubtful";
 
 impl Scan {
     /// A scan of `engine` over the given axes; the options must not set α,
-    /// d_f or bins per decade when those are scanned.
+    /// d_f, bins per decade or monomers when those are scanned. Scanned
+    /// monomers (particles only) must each reach the options' last s.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         engine: Engine,
         alpha: Vec<f64>,
         df: Option<Vec<f64>>,
         bins_per_decade: Option<Vec<u64>>,
+        monomers: Option<Vec<u64>>,
         options: RunOptions,
         windows: Windows,
         shard: Option<(usize, usize)>,
@@ -168,6 +180,12 @@ impl Scan {
                 "is scanned for the ode and mc engines only (particles measure d_f)",
             ));
         }
+        if monomers.is_some() && engine != Engine::Particles {
+            return Err(crate::invalid(
+                "monomers",
+                "is scanned for the particles engine only (ode and mc have no monomers; mc scans --particles)",
+            ));
+        }
         if let Some((i, n)) = shard
             && (n == 0 || i >= n)
         {
@@ -184,6 +202,7 @@ impl Scan {
             alpha,
             df,
             bins_per_decade,
+            monomers,
             options,
             windows,
             points: Vec::new(),
@@ -207,23 +226,33 @@ impl Scan {
             Some(v) => v.iter().map(|&b| Some(b)).collect(),
             None => vec![None],
         };
+        let sizes: Vec<Option<u64>> = match &self.monomers {
+            Some(v) => v.iter().map(|&n| Some(n)).collect(),
+            None => vec![None],
+        };
         let mut out = Vec::new();
         for &alpha in &self.alpha {
             for &df in &dfs {
                 for &b in &bins {
-                    let mut name = format!("alpha-{alpha:.3}");
-                    if let Some(d) = df {
-                        name += &format!("-df-{d:.3}");
+                    for &n in &sizes {
+                        let mut name = format!("alpha-{alpha:.3}");
+                        if let Some(d) = df {
+                            name += &format!("-df-{d:.3}");
+                        }
+                        if let Some(b) = b {
+                            name += &format!("-b{b}");
+                        }
+                        if let Some(n) = n {
+                            name += &format!("-n{n}");
+                        }
+                        out.push(Point {
+                            name,
+                            alpha,
+                            df,
+                            bins: b,
+                            monomers: n,
+                        });
                     }
-                    if let Some(b) = b {
-                        name += &format!("-b{b}");
-                    }
-                    out.push(Point {
-                        name,
-                        alpha,
-                        df,
-                        bins: b,
-                    });
                 }
             }
         }
@@ -244,6 +273,7 @@ impl Scan {
             alpha: Some(p.alpha),
             df: p.df.or(self.options.df),
             bins_per_decade: p.bins.or(self.options.bins_per_decade),
+            monomers: p.monomers.map(|n| n as i64).or(self.options.monomers),
             ..self.options.clone()
         }
     }
@@ -429,6 +459,10 @@ fn run_point(scan: &Scan, p: &Point, root: &Path, ctl: &ScanControl) -> Result<R
         df,
         df_err,
         bins_per_decade: p.bins.or(bins),
+        monomers: match &meta.engine {
+            crate::run_dir::EngineMeta::Particles(m) => Some(m.parameters.monomers as u64),
+            _ => None,
+        },
         tau: finite(e.tau),
         tau_err: finite(e.tau_err),
         small_x_shape: Some(e.small_x_shape.clone()),
@@ -464,6 +498,11 @@ fn skipped_row(
         df_err: None,
         bins_per_decade: p.bins.or(options.bins_per_decade).or_else(|| {
             (scan.engine != Engine::Particles).then_some(crate::problem::DEFAULT_BINS_PER_DECADE)
+        }),
+        monomers: (scan.engine == Engine::Particles).then(|| {
+            options
+                .monomers
+                .map_or(crate::problem::DEFAULT_MONOMERS as u64, |n| n as u64)
         }),
         tau: None,
         tau_err: None,
@@ -575,12 +614,13 @@ pub fn write_summary(dir: &Path, order: &[String], rows: &[Row]) -> Result<()> {
             };
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3},{note},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3},{note},{}",
                 r.point,
                 r.alpha,
                 opt(r.df),
                 opt(r.df_err),
                 r.bins_per_decade.map_or(String::new(), |b| b.to_string()),
+                r.monomers.map_or(String::new(), |n| n.to_string()),
                 opt(r.tau),
                 opt(r.tau_err),
                 r.small_x_shape.as_deref().unwrap_or(""),

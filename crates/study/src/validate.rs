@@ -10,7 +10,7 @@
 //! resumable like every scan.
 
 use crate::error::{IoContext, Result, usage};
-use crate::figures::{plot_dir, read_columns, render_figure};
+use crate::figures::{equal_terms_figures, plot_dir, read_columns, render_figure};
 use crate::problem::{McProblem, OdeProblem, ParticleProblem, RunOptions};
 use crate::run_dir::{write_atomic, write_json_ordered};
 use crate::scan::{Engine, Scan, ScanControl, run_scan};
@@ -20,7 +20,7 @@ use smolsed_plot::{Figure, Mark, Series};
 use std::path::{Path, PathBuf};
 
 /// The cases, in the order `all` runs them.
-pub const CASES: [&str; 9] = [
+pub const CASES: [&str; 12] = [
     "exact",
     "convergence",
     "ode-vs-mc",
@@ -30,6 +30,9 @@ pub const CASES: [&str; 9] = [
     "aspect",
     "rods-rosettes",
     "appendix",
+    "tau-s",
+    "finite-size",
+    "bell",
 ];
 
 /// One checked claim.
@@ -552,7 +555,16 @@ fn particle_scan(ctx: &Ctx) -> Result<PathBuf> {
         df: Some(df),
         ..Default::default()
     };
-    let scan = Scan::new(Engine::Particles, alpha, None, None, options, windows, None)?;
+    let scan = Scan::new(
+        Engine::Particles,
+        alpha,
+        None,
+        None,
+        None,
+        options,
+        windows,
+        None,
+    )?;
     std::fs::create_dir_all(&ctx.work).io(|| format!("cannot create {}", ctx.work.display()))?;
     scan_into(&scan, &dir)?;
     Ok(dir)
@@ -728,6 +740,7 @@ fn ode_scan(ctx: &Ctx) -> Result<PathBuf> {
         vec![0.4, 0.45, 0.55, 0.6, 0.65],
         None,
         None,
+        None,
         options,
         Windows::default(),
         None,
@@ -851,6 +864,11 @@ fn rods_rosettes(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                 measured(dir, "tau")?,
             )
             .known_fail_if(
+                ctx.quick,
+                "at quick size the runs end at s = 150, where τ's window m ∈ [6, 60] reaches \
+                 x = 0.4, past the small-x range (rosettes 1.72 ± 0.07 measured)",
+            )
+            .known_fail_if(
                 label == "rods",
                 "the rods' τ is 1.81 ± 0.06 at full size, above the paper's 1.6 ± 0.1 \
                  (see tau-alpha)",
@@ -972,6 +990,380 @@ fn appendix(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     ])
 }
 
+/// `tau_s.csv` of a run: `(s, τ, τ_err)` at every output.
+fn tau_of_s(dir: &Path) -> Result<Vec<(f64, f64, f64)>> {
+    Ok(
+        read_columns(&dir.join("tau_s.csv"), &["s", "tau", "tau_err"], &[])?
+            .into_iter()
+            .map(|r| (r[0], r[1], r[2]))
+            .collect(),
+    )
+}
+
+/// The s-values of a scan's points.
+fn scan_s_values(scan: &Path) -> Result<Vec<f64>> {
+    let scan = crate::scan::read_scan(scan)?;
+    Ok(scan
+        .options
+        .s_values
+        .unwrap_or_else(|| crate::problem::DEFAULT_PARTICLE_S_VALUES.to_vec()))
+}
+
+/// Renders the figures of runs compared on equal terms into the case's
+/// results, each named `NAME_SUFFIX`.
+fn equal_terms_into(runs: &[(String, PathBuf)], res: &Path, suffix: &str) -> Result<()> {
+    for mut f in equal_terms_figures(runs, "")? {
+        f.name = format!("{}{suffix}", f.name);
+        render_figure(f, &res.join("figures"))?;
+    }
+    Ok(())
+}
+
+/// τ on equal terms: the particles at α = 0.55 and the mean-field ODE
+/// (self-consistent d_f) at the same s-values, each fitted over the same
+/// mass window m ∈ [6, 60] at every output, τ(s) of both; the paper's
+/// 1.6 ± 0.1 at s = 400 placed on it; the paper's own recipe (one fit to
+/// the overlaid φ of every output, x ≤ 10⁻²) beside ours.
+fn tau_s(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
+    let scan = particle_scan(ctx)?;
+    let particles = scan.join("alpha-0.550");
+    let s_values = scan_s_values(&scan)?;
+    let ode_dir = ctx.fresh("tau-s/ode-0.55")?;
+    ode(&ode_dir, |a| a.s_values = Some(s_values.clone()))?;
+    analyse(&ode_dir, None)?;
+    // the mean field with the d_f the particles measure, not the theory's
+    let (df_particles, _) = measured(&particles, "df")?;
+    let ode_measured = ctx.fresh("tau-s/ode-0.55-measured-df")?;
+    ode(&ode_measured, |a| {
+        a.s_values = Some(s_values.clone());
+        a.df = Some(df_particles);
+    })?;
+    analyse(&ode_measured, None)?;
+    let (p, o, om) = (
+        tau_of_s(&particles)?,
+        tau_of_s(&ode_dir)?,
+        tau_of_s(&ode_measured)?,
+    );
+    let mut out = Vec::new();
+    for ((a, b), c) in p.iter().zip(&o).zip(&om) {
+        for (what, r, why) in [
+            (
+                "the mean-field ODE (self-consistent d_f = 2.222)",
+                b,
+                "from s = 150 on the mean field's τ falls faster with s than the particles' \
+                 (full size: +0.077 ± 0.023 at s = 150, +0.123 ± 0.025 at s = 400; they agree \
+                 within 1.1 σ at s = 20 and 50)",
+            ),
+            (
+                "the mean-field ODE with the particles' measured d_f",
+                c,
+                "with the particles' own d_f (2.15 at full size) the mean field comes closer \
+                 but still falls faster: +0.077 ± 0.025 (3.1 σ) at s = 400",
+            ),
+        ] {
+            out.push(
+                same(
+                    "tau-s",
+                    format!(
+                        "α = 0.55, s = {:.0}: τ over m ∈ [6, 60], particles {:.3} against {what} {:.3}",
+                        a.0, a.1, r.1
+                    ),
+                    (a.1, a.2),
+                    (r.1, r.2),
+                    0.1,
+                )
+                .known_fail_if(a.0 > 100.0, why)
+                .known_fail_if(
+                    ctx.quick && a.0 > 75.0,
+                    "at quick size (30 000 rods × 2 to s = 100) the particles' τ at s = 100 lies \
+                     0.12 above the mean field's (3.0 σ), as at full size from s = 150 on",
+                ),
+            );
+        }
+    }
+    let last = |v: &[(f64, f64, f64)]| v.last().copied().unwrap_or((f64::NAN, f64::NAN, f64::NAN));
+    let (pl, ol) = (last(&p), last(&o));
+    for (engine, l) in [("particles", pl), ("mean-field ODE", ol)] {
+        out.push(
+            against_paper(
+                "tau-s",
+                format!("{engine} α = 0.55: τ over m ∈ [6, 60] at s = {:.0}", l.0),
+                (1.6, 0.1),
+                (l.1, l.2),
+            )
+            .known_fail_if(
+                ctx.quick,
+                "at quick size the runs end at s = 100, where m ∈ [6, 60] is x ∈ [0.06, 0.6]: \
+                 not the small-x range of the paper's s = 400",
+            )
+            .known_fail_if(
+                engine != "particles",
+                "the mean field's τ at s = 400 is 1.470 ± 0.007 (full size): its τ(s) falls \
+                 faster than the particles' (rows above)",
+            ),
+        );
+    }
+    for (engine, dir) in [("particles", &particles), ("mean-field ODE", &ode_dir)] {
+        let file = dir.join("exponents.json");
+        let e = json(&file)?;
+        out.push(verdict(
+            "tau-s",
+            format!(
+                "{engine} α = 0.55: the paper's recipe, one fit to φ of every output for x ≤ 10⁻² \
+                 ({} bins, all from the smallest masses)",
+                e["tau_paper_recipe_bins"].as_u64().unwrap_or(0)
+            ),
+            "paper 1.6 ± 0.1".to_string(),
+            format!(
+                "{:.3} ± {:.3}",
+                e["tau_paper_recipe"].as_f64().unwrap_or(f64::NAN),
+                e["tau_paper_recipe_err"].as_f64().unwrap_or(f64::NAN)
+            ),
+            "—".to_string(),
+            "—".to_string(),
+            None,
+        ));
+        let (tau, err) = measured(dir, "tau")?;
+        out.push(verdict(
+            "tau-s",
+            format!(
+                "{engine} α = 0.55: τ with its default window and the window family at s = {:.0}",
+                num(&e, "s", &file)?
+            ),
+            "paper 1.6 ± 0.1".to_string(),
+            format!(
+                "{tau:.3} ± {err:.3} (residuals) ± {:.3} (window family)",
+                num(&e, "tau_sys", &file)?
+            ),
+            format!("{:+.3}", tau - 1.6),
+            "—".to_string(),
+            None,
+        ));
+    }
+    equal_terms_into(
+        &[
+            ("particles α = 0.55".into(), particles.clone()),
+            ("mean-field ODE α = 0.55".into(), ode_dir.clone()),
+            (
+                format!("mean-field ODE α = 0.55, d_f = {df_particles:.3} (particles')"),
+                ode_measured.clone(),
+            ),
+        ],
+        res,
+        "",
+    )?;
+    Ok(out)
+}
+
+/// The sizes of the finite-size study and the runs of each: about 10⁶
+/// rods per size (two runs at least where that allows a bootstrap).
+fn finite_sizes(quick: bool) -> Vec<(u64, i64)> {
+    if quick {
+        vec![(31_250, 2), (125_000, 2)]
+    } else {
+        vec![(62_500, 16), (250_000, 4), (1_000_000, 2), (4_000_000, 1)]
+    }
+}
+
+/// Rods per unit of the last s: every size runs to s = N / 625 (the
+/// paper's 250 000 rods to s = 400), so that each ends with as many
+/// clusters (about 940 a run), at outputs s_last × (1/20, 1/8, 3/8, 1)
+/// (the paper's 20, 50, 150, 400).
+const RODS_PER_S: f64 = 625.0;
+
+/// d_f(α) at several sizes, α = 0.55, 0.6, 0.65: one scan per size with
+/// the size as its axis, each to s = N / 625; d_f over the default
+/// (asymptotic) window against max[2, 1/(1−α)], the local d_f of every
+/// size on one figure per α, the largest cluster's share against s.
+fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
+    let alphas = [0.55, 0.6, 0.65];
+    let mut out = Vec::new();
+    let mut points: Vec<(f64, u64, PathBuf)> = Vec::new();
+    for (n, runs) in finite_sizes(ctx.quick) {
+        let s_last = n as f64 / RODS_PER_S;
+        let s_values: Vec<f64> = [0.05, 0.125, 0.375, 1.0]
+            .iter()
+            .map(|f| f * s_last)
+            .filter(|&s| s >= 2.0)
+            .collect();
+        let scan = Scan::new(
+            Engine::Particles,
+            alphas.to_vec(),
+            None,
+            None,
+            Some(vec![n]),
+            RunOptions {
+                runs: Some(runs),
+                s_values: Some(s_values),
+                ..Default::default()
+            },
+            Windows::default(),
+            None,
+        )?;
+        let dir = ctx.work_dir(&format!("finite-size/n{n}"));
+        std::fs::create_dir_all(&ctx.work)
+            .io(|| format!("cannot create {}", ctx.work.display()))?;
+        scan_into(&scan, &dir)?;
+        for a in alphas {
+            points.push((a, n, dir.join(format!("alpha-{a:.3}-n{n}"))));
+        }
+    }
+    for a in alphas {
+        let theory = (1.0 / (1.0 - a)).max(2.0);
+        let mine: Vec<&(f64, u64, PathBuf)> = points.iter().filter(|p| p.0 == a).collect();
+        for (_, n, dir) in &mine {
+            let file = dir.join("exponents.json");
+            let e = json(&file)?;
+            let (df, err) = measured(dir, "df")?;
+            let sys = num(&e, "df_sys", &file)?;
+            let w = &e["df_window"];
+            let total = err.hypot(sys);
+            out.push(verdict(
+                "finite-size",
+                format!(
+                    "particles α = {a}, {n} rods × {}: d_f over m ∈ [{:.0}, {:.0}] (large-mass end)",
+                    e["df_runs"].as_u64().unwrap_or(0),
+                    w[0].as_f64().unwrap_or(f64::NAN),
+                    w[1].as_f64().unwrap_or(f64::NAN)
+                ),
+                format!("theory max[2, 1/(1−α)] = {theory:.3}"),
+                format!("{df:.3} ± {err:.3} (bootstrap) ± {sys:.3} (window)"),
+                format!("{:+.3} ({:.1} σ)", df - theory, (df - theory).abs() / total),
+                "±0.1".to_string(),
+                Some((df - theory).abs() <= 0.1),
+            )
+            .known_fail_if(
+                ctx.quick && *n < 100_000,
+                "at 31 250 rods to s = 50 the largest clusters hold a few hundred rods: the \
+                 window m ∈ [10, 300] is still in the crossover from compact small clusters \
+                 (2.47 ± 0.03 ± 0.19 measured at α = 0.55)",
+            )
+            .known_fail_if(
+                a > 0.575,
+                "above α = 0.55 the particles' d_f stays below max[2, 1/(1 − α)] at every size \
+                 run (see the table in validation/README.md, 'd_f at 16× the paper's size')",
+            ));
+            out.push(verdict(
+                "finite-size",
+                format!("particles α = {a}, {n} rods: the largest cluster's share of a run's mass at the last s"),
+                "runaway: → 1".to_string(),
+                format!("{:.4}", num(&e, "largest_fraction", &file)?),
+                "—".to_string(),
+                "—".to_string(),
+                None,
+            ));
+        }
+        let runs: Vec<(String, PathBuf)> = mine
+            .iter()
+            .map(|(_, n, d)| (format!("{n} rods"), d.clone()))
+            .collect();
+        equal_terms_into(&runs, res, &format!("_alpha_{a:.2}"))?;
+    }
+    Ok(out)
+}
+
+/// The bell for α < ½: the ODE (self-consistent d_f, to s = 10⁵) and the
+/// particles at α = 0.30, 0.35, 0.40, the shape each finds against the
+/// mean field's predicted maximum x_m = (w τ / p_ν)^{1/μ} and the
+/// smallest x each run resolves past the initial masses (mass 3, x = 3/s,
+/// where the shape test starts). A bell whose x_m lies below that x
+/// cannot be seen, and the shape is reported, not judged.
+fn bell(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
+    let alphas = vec![0.3, 0.35, 0.4];
+    let (ode_s, particle_opts) = if ctx.quick {
+        (
+            vec![100.0, 1000.0, 10000.0],
+            RunOptions {
+                monomers: Some(30_000),
+                runs: Some(2),
+                s_values: Some(vec![20.0, 50.0, 100.0]),
+                ..Default::default()
+            },
+        )
+    } else {
+        (
+            vec![100.0, 300.0, 1000.0, 3000.0, 10000.0, 30000.0, 100000.0],
+            RunOptions {
+                runs: Some(4),
+                ..Default::default()
+            },
+        )
+    };
+    std::fs::create_dir_all(&ctx.work).io(|| format!("cannot create {}", ctx.work.display()))?;
+    let ode_dir = ctx.work_dir("bell/ode");
+    let scan = Scan::new(
+        Engine::Ode,
+        alphas.clone(),
+        None,
+        None,
+        None,
+        RunOptions {
+            s_values: Some(ode_s),
+            ..Default::default()
+        },
+        Windows::default(),
+        None,
+    )?;
+    scan_into(&scan, &ode_dir)?;
+    let part_dir = ctx.work_dir("bell/particles");
+    let scan = Scan::new(
+        Engine::Particles,
+        alphas.clone(),
+        None,
+        None,
+        None,
+        particle_opts,
+        Windows::default(),
+        None,
+    )?;
+    scan_into(&scan, &part_dir)?;
+    let mut out = Vec::new();
+    let mut phi_runs = Vec::new();
+    for a in alphas {
+        let name = format!("alpha-{a:.3}");
+        let o = ode_dir.join(&name);
+        let file = o.join("exponents.json");
+        let e = json(&file)?;
+        let x_m = e["x_m_predicted"].as_f64().unwrap_or(f64::NAN);
+        for (engine, dir) in [
+            ("mean-field ODE", o.clone()),
+            ("particles", part_dir.join(&name)),
+        ] {
+            let file = dir.join("exponents.json");
+            let p = json(&file)?;
+            let s = num(&p, "s", &file)?;
+            // the small-x shape is told from mass 3 up (masses 1 and 2 are
+            // the start's), so a peak must lie above x = 3/s to be seen
+            let x_min = 3.0 / s;
+            let shape = p["small_x_shape"].as_str().unwrap_or("unknown").to_string();
+            let found = match p["x_max"].as_f64() {
+                Some(x) => format!("{shape}, maximum at x = {x:.2e}"),
+                None => shape.clone(),
+            };
+            let resolvable = x_m > x_min;
+            out.push(verdict(
+                "bell",
+                format!(
+                    "{engine} α = {a} at s = {s:.0}: small-x shape; mean-field x_m = {x_m:.2e}, smallest x resolved 3/s = {x_min:.2e}"
+                ),
+                "paper: bell (peak at x_m)".to_string(),
+                found,
+                if resolvable {
+                    "x_m resolved".to_string()
+                } else {
+                    format!("x_m is {:.1} decades below 3/s", (x_min / x_m).log10())
+                },
+                if resolvable { "bell" } else { "— (not resolvable)" }.to_string(),
+                resolvable.then_some(shape == "bell"),
+            ));
+            phi_runs.push(dir);
+        }
+    }
+    plot(&phi_runs[0], &phi_runs[1..])?;
+    keep_figure_as(&phi_runs[0], "engines_phi", res, "bell_phi")?;
+    Ok(out)
+}
+
 fn write_case(res: &Path, name: &str, verdicts: &[Verdict]) -> Result<()> {
     write_atomic(res, "verdict.json", |w| {
         serde_json::to_writer_pretty(&mut *w, verdicts)?;
@@ -1057,7 +1449,10 @@ pub fn validate(
             "phi-shape" => phi_shape(&ctx, &res),
             "aspect" => aspect(&ctx, &res),
             "rods-rosettes" => rods_rosettes(&ctx, &res),
-            _ => appendix(&ctx, &res),
+            "appendix" => appendix(&ctx, &res),
+            "tau-s" => tau_s(&ctx, &res),
+            "finite-size" => finite_size(&ctx, &res),
+            _ => bell(&ctx, &res),
         }
         .map_err(|e| e.context(format!("validation case {case}")))?;
         write_case(&res, case, &verdicts)?;
