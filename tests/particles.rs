@@ -38,7 +38,8 @@ fn particle_runs_are_reproducible_and_complete() {
     let clusters = std::fs::read_to_string(tmp.path().join("a/clusters.csv")).unwrap();
     assert!(clusters.starts_with("run,t,mass,rods,rg,r_enc,parent_a,parent_b"));
     assert!(clusters.lines().count() > 1000);
-    // the analysis reads it: d_f with bootstrap errors over the two runs
+    // the analysis reads it: d_f over the two runs (errors from the residuals:
+    // a bootstrap needs four)
     let o = smolsed_with_threads(tmp.path(), &["analyze", "a", "--df-window", "10:300"], None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let e: serde_json::Value = serde_json::from_str(

@@ -26,7 +26,7 @@ pub struct WindowArgs {
     /// Window of x where the collapse of the output times is measured [default: 0.1:3].
     #[arg(long, allow_hyphen_values = true)]
     pub collapse_window: Option<String>,
-    /// Mass window for the fractal dimension from clusters.csv, `lo:hi` [default: the five factor-2 mass bins at the large-mass end whose local d_f is known to ±0.3, from m = 10 up; shifted by one bin for the systematic error].
+    /// Mass window for the fractal dimension from clusters.csv, `lo:hi` [default: the five factor-2 mass bins at the large-mass end with 1000 clusters each and the local d_f known to ±0.1, from m = 10 up; shifted by one bin for the systematic error].
     #[arg(long, allow_hyphen_values = true)]
     pub df_window: Option<String>,
 }

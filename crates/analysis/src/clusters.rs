@@ -155,9 +155,9 @@ pub(crate) fn fit_bins(bins: &[MassBin], window: (f64, f64)) -> Option<(f64, f64
 }
 
 /// Fits `ln R_g = c + ln m / d_f` over the factor-2 bins whose mean mass lies
-/// in `window`. With several runs the error is the standard deviation of
-/// d_f over `resamples` bootstrap resamples of whole runs (seeded, so
-/// reproducible); with one run it comes from the residuals.
+/// in `window`. With [`BOOTSTRAP_MIN_RUNS`] runs or more the error is the
+/// standard deviation of d_f over `resamples` bootstrap resamples of whole
+/// runs (seeded, so reproducible); with fewer it comes from the residuals.
 pub fn fit_df(
     records: &[ClusterRecord],
     window: (f64, f64),
@@ -199,7 +199,7 @@ pub fn fit_df(
     let mut runs: Vec<usize> = records.iter().map(|r| r.run).collect();
     runs.sort_unstable();
     runs.dedup();
-    if runs.len() < 2 || resamples == 0 {
+    if runs.len() < BOOTSTRAP_MIN_RUNS || resamples == 0 {
         return Ok(DfFit {
             df,
             df_err: err,
@@ -299,18 +299,25 @@ fn resampled_bins(
         .collect()
 }
 
+/// Runs needed for a bootstrap over runs ([`fit_df`],
+/// [`local_df_bootstrap`]): two runs give three distinct resamples, three
+/// give ten, too few for an error; with fewer runs the errors come from
+/// the residuals or the bins.
+pub const BOOTSTRAP_MIN_RUNS: usize = 4;
+
 /// The local d_f of [`local_df`] with errors from a bootstrap over whole
 /// runs (`resamples` resamples) instead of the bins' standard errors.
 /// Clusters of one run are not independent — a large cluster's parents
 /// and their parents are records too — so the bins' errors understate the
-/// scatter of the local d_f; runs are independent. With fewer than two
-/// runs it is [`local_df`].
+/// scatter of the local d_f; runs are independent. With fewer than
+/// [`BOOTSTRAP_MIN_RUNS`] runs it is [`local_df`] (two runs give
+/// three distinct resamples, three give ten: too few for an error).
 pub fn local_df_bootstrap(records: &[ClusterRecord], resamples: usize) -> Vec<LocalDf> {
     let base = local_df(&bin_by_mass(records, 2.0));
     let mut runs: Vec<usize> = records.iter().map(|r| r.run).collect();
     runs.sort_unstable();
     runs.dedup();
-    if runs.len() < 2 || resamples < 2 {
+    if runs.len() < BOOTSTRAP_MIN_RUNS || resamples < 2 {
         return base;
     }
     let mut draws: Vec<Vec<f64>> = vec![Vec::new(); base.len()];

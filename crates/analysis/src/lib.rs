@@ -38,16 +38,17 @@ pub mod theory;
 
 pub use appendix::{LinearSizeCollapse, linear_size_collapse};
 pub use clusters::{
-    ClusterRecord, DfFit, LocalDf, MassBin, bin_by_mass, fit_df, local_df, local_df_bootstrap,
+    ClusterRecord, DfFit, BOOTSTRAP_MIN_RUNS, LocalDf, MassBin, bin_by_mass, fit_df,
+    local_df, local_df_bootstrap,
 };
 pub use distribution::{BinCount, Distribution, ScalingPoint, scaling_moment};
 pub use error::AnalysisError;
 pub use fit::{LineFit, fit_line, mean_se};
 pub use growth::{GrowthFit, fit_growth, predicted_tau};
 pub use robust::{
-    DF_LOCAL_MAX_ERR, DF_WINDOW_BINS, DF_WINDOW_MIN_MASS, DfAsymptote, TAU_FAMILY_HI,
-    TAU_FAMILY_LO, TauSensitivity, asymptotic_df_window, fit_df_asymptotic, fit_tau_pooled,
-    largest_fraction, tau_sensitivity,
+    DF_LOCAL_MAX_ERR, DF_MIN_BIN_CLUSTERS, DF_WINDOW_BINS, DF_WINDOW_MIN_MASS, DfAsymptote,
+    TAU_FAMILY_HI, TAU_FAMILY_LO, TauSensitivity, asymptotic_df_window, fit_df_asymptotic,
+    fit_tau_pooled, largest_fraction, tau_sensitivity,
 };
 pub use scaling::{
     SmallXShape, TailFit, TauFit, Window, collapse_spread, cumulative_tail, fit_tail, fit_tau,

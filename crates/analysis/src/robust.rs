@@ -110,9 +110,14 @@ pub fn fit_tau_pooled(curves: &[&[ScalingPoint]], window: Window) -> Result<TauF
     fit_tau(&pts, window)
 }
 
-/// Local d_f errors above this are left out of the choice of the d_f
-/// window, as the paper's fig. 3 leaves out points with σ > 0.3.
-pub const DF_LOCAL_MAX_ERR: f64 = 0.3;
+/// The d_f window ends where the local d_f is known to this or better
+/// (the paper's fig. 3 draws points up to σ = 0.3; a fit's end needs more).
+pub const DF_LOCAL_MAX_ERR: f64 = 0.1;
+/// Clusters (over all runs) each bin of the d_f window must hold: the
+/// largest bins hold few clusters and the lineage of fewer still, and
+/// their local d_f swings by ±0.3 between neighbours (measured on 4·10⁶
+/// rods, validation/README.md "d_f at 16× the paper's size").
+pub const DF_MIN_BIN_CLUSTERS: usize = 1000;
 /// Factor-2 mass bins in the default d_f window (a factor 16 in mass).
 pub const DF_WINDOW_BINS: usize = 5;
 /// The smallest mass the d_f window may start at: below it the rods'
@@ -146,14 +151,17 @@ fn local_at(bins: &[MassBin], local: &[LocalDf], j: usize) -> Option<LocalDf> {
 }
 
 /// The default d_f window: [`DF_WINDOW_BINS`] factor-2 bins ending at the
-/// largest bin whose local d_f (with the bin below, errors from `local`)
-/// is known to [`DF_LOCAL_MAX_ERR`] or better, starting no lower than
+/// largest bin that holds [`DF_MIN_BIN_CLUSTERS`] clusters, as the bin
+/// below does, and whose local d_f with it (errors from `local`) is known
+/// to [`DF_LOCAL_MAX_ERR`] or better, starting no lower than
 /// [`DF_WINDOW_MIN_MASS`]; as `(lo, hi)` in mass around the bins' mean
 /// masses. `None` with fewer than 3 such bins.
 pub fn asymptotic_df_window(bins: &[MassBin], local: &[LocalDf]) -> Option<(f64, f64)> {
-    let top = (1..bins.len())
-        .rev()
-        .find(|&j| local_at(bins, local, j).is_some_and(|l| l.df_err <= DF_LOCAL_MAX_ERR))?;
+    let top = (1..bins.len()).rev().find(|&j| {
+        bins[j].n >= DF_MIN_BIN_CLUSTERS
+            && bins[j - 1].n >= DF_MIN_BIN_CLUSTERS
+            && local_at(bins, local, j).is_some_and(|l| l.df_err <= DF_LOCAL_MAX_ERR)
+    })?;
     let first = bins
         .iter()
         .position(|b| b.ln_m.exp() >= DF_WINDOW_MIN_MASS)?;
@@ -191,7 +199,7 @@ pub fn fit_df_asymptotic(
         None => asymptotic_df_window(&bins, &local).ok_or_else(|| AnalysisError::Degenerate {
             what: "fractal dimension fit",
             reason: format!(
-                "no 3 factor-2 mass bins from m = {DF_WINDOW_MIN_MASS} up with local d_f errors ≤ {DF_LOCAL_MAX_ERR} (the clusters are too few or too small; give --df-window)"
+                "no 3 factor-2 mass bins from m = {DF_WINDOW_MIN_MASS} up with {DF_MIN_BIN_CLUSTERS} clusters each and local d_f errors ≤ {DF_LOCAL_MAX_ERR} (the clusters are too few or too small; give --df-window)"
             ),
         })?,
     };

@@ -6,8 +6,8 @@
 //! independent data sets, and the largest cluster's share.
 
 use smolsed_analysis::{
-    ClusterRecord, DF_WINDOW_BINS, ScalingPoint, Window, asymptotic_df_window, bin_by_mass,
-    fit_df_asymptotic, fit_tau_pooled, largest_fraction, local_df, local_df_bootstrap,
+    ClusterRecord, DF_MIN_BIN_CLUSTERS, DF_WINDOW_BINS, ScalingPoint, Window, asymptotic_df_window,
+    bin_by_mass, fit_df_asymptotic, fit_tau_pooled, largest_fraction, local_df, local_df_bootstrap,
     tau_sensitivity,
 };
 
@@ -109,7 +109,7 @@ fn the_pooled_fit_goes_through_every_curve() {
     assert!(fit_tau_pooled(&[&a], Window { lo: 0.0, hi: 1e-3 }).is_err());
 }
 
-/// Clusters of one run per factor-√2 in mass from 4 to 2¹⁴, 40 each, with
+/// Clusters of a run per factor-√2 in mass from 4 to 2¹⁴, 160 each, with
 /// R_g = m^{1/3} below m = 64 and m^{1/2} (times the continuity factor)
 /// above: d_f = 3 crossing over to 2. Deterministic, no noise but a
 /// per-record jitter of ±1% on R_g so that every bin has an error.
@@ -118,7 +118,7 @@ fn crossover(runs: usize) -> Vec<ClusterRecord> {
     for run in 0..runs {
         for k in 0..=48 {
             let m = 4.0 * 2f64.powf(k as f64 / 4.0);
-            for j in 0..40 {
+            for j in 0..160 {
                 let jitter = 1.0 + 0.01 * ((j as f64 * 0.7 + run as f64 * 1.3).sin());
                 let rg = if m < 64.0 {
                     m.powf(1.0 / 3.0)
@@ -148,8 +148,15 @@ fn the_d_f_window_sits_at_the_large_mass_end() {
         .filter(|&m| m >= lo && m <= hi)
         .collect();
     assert_eq!(inside.len(), DF_WINDOW_BINS);
-    // the top bin is the largest one
-    assert_eq!(inside.last(), bins.last().map(|b| b.ln_m.exp()).as_ref());
+    // the top bin is the largest that holds DF_MIN_BIN_CLUSTERS clusters
+    // (the very last, m = 2¹⁴ alone, holds 640)
+    let full: Vec<f64> = bins
+        .iter()
+        .filter(|b| b.n >= DF_MIN_BIN_CLUSTERS)
+        .map(|b| b.ln_m.exp())
+        .collect();
+    assert!(bins.last().unwrap().n < DF_MIN_BIN_CLUSTERS);
+    assert_eq!(inside.last(), full.last());
     let (asym, _) = fit_df_asymptotic(&recs, None, 50).unwrap();
     // above m = 64 R_g ∝ m^{1/2} exactly (up to the ±1% jitter)
     assert!((asym.fit.df - 2.0).abs() < 0.01, "{asym:?}");

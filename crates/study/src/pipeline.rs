@@ -47,8 +47,8 @@ pub struct Windows {
     /// x where the collapse of the outputs is measured [0.1 to 3].
     pub collapse: Option<Window>,
     /// Mass window of the fractal dimension [five factor-2 bins at the
-    /// large-mass end whose local d_f is determined to ±0.3, from m = 10
-    /// up: `smolsed_analysis::asymptotic_df_window`].
+    /// large-mass end with 1000 clusters each and the local d_f known to
+    /// ±0.1, from m = 10 up: `smolsed_analysis::asymptotic_df_window`].
     pub df: Option<Window>,
 }
 
@@ -697,6 +697,14 @@ fn geometry(run: &RunData, window: Option<Window>) -> Geometry {
                 reasons.push(format!(
                     "d_f = {:.3} ± {:.3}: the data do not determine d_f",
                     fit.df, fit.df_err
+                ));
+            }
+            if fit.runs < smolsed_analysis::BOOTSTRAP_MIN_RUNS && window.is_none() {
+                reasons.push(format!(
+                    "{} run(s): the local d_f errors that place the default window are the bins' own, which understate the scatter of clusters that share a lineage (χ²/point {:.1}); run {} runs or more",
+                    fit.runs,
+                    asym.local_chi2,
+                    smolsed_analysis::BOOTSTRAP_MIN_RUNS
                 ));
             }
             if asym.sys > DF_SYS_MAX {

@@ -1155,13 +1155,14 @@ fn tau_s(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     Ok(out)
 }
 
-/// The sizes of the finite-size study and the runs of each: about 10⁶
-/// rods per size (two runs at least where that allows a bootstrap).
+/// The sizes of the finite-size study and the runs of each: at least 10⁶
+/// rods per size and four runs, for the run bootstrap that places the d_f
+/// window (`smolsed_analysis::BOOTSTRAP_MIN_RUNS`).
 fn finite_sizes(quick: bool) -> Vec<(u64, i64)> {
     if quick {
         vec![(31_250, 2), (125_000, 2)]
     } else {
-        vec![(62_500, 16), (250_000, 4), (1_000_000, 2), (4_000_000, 1)]
+        vec![(62_500, 16), (250_000, 4), (1_000_000, 4), (4_000_000, 4)]
     }
 }
 
@@ -1234,9 +1235,9 @@ fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
             )
             .known_fail_if(
                 ctx.quick && *n < 100_000,
-                "at 31 250 rods to s = 50 the largest clusters hold a few hundred rods: the \
-                 window m ∈ [10, 300] is still in the crossover from compact small clusters \
-                 (2.47 ± 0.03 ± 0.19 measured at α = 0.55)",
+                "at 31 250 rods to s = 50 the bins with 1000 clusters end below m = 200: the \
+                 window is still in the crossover from the compact small clusters (2.57 ± 0.16 \
+                 from the window shift, measured at α = 0.55)",
             )
             .known_fail_if(
                 a > 0.575,
@@ -1317,6 +1318,27 @@ fn bell(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
         None,
     )?;
     scan_into(&scan, &part_dir)?;
+    // 16× the paper's rods at the two smallest α, to s = 6400: 3/s = 4.7·10⁻⁴
+    // lies below the mean field's maxima there (3·10⁻³, 10⁻³)
+    let big_dir = ctx.work_dir("bell/particles-4000000");
+    if !ctx.quick {
+        let scan = Scan::new(
+            Engine::Particles,
+            vec![0.3, 0.35],
+            None,
+            None,
+            None,
+            RunOptions {
+                monomers: Some(4_000_000),
+                runs: Some(1),
+                s_values: Some(vec![320.0, 800.0, 2400.0, 6400.0]),
+                ..Default::default()
+            },
+            Windows::default(),
+            None,
+        )?;
+        scan_into(&scan, &big_dir)?;
+    }
     let mut out = Vec::new();
     let mut phi_runs = Vec::new();
     for a in alphas {
@@ -1325,10 +1347,21 @@ fn bell(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
         let file = o.join("exponents.json");
         let e = json(&file)?;
         let x_m = e["x_m_predicted"].as_f64().unwrap_or(f64::NAN);
-        for (engine, dir) in [
-            ("mean-field ODE", o.clone()),
-            ("particles", part_dir.join(&name)),
-        ] {
+        // where the mean field's φ actually peaks (its own bell)
+        let ode_peak = e["x_max"].as_f64();
+        let mut runs = vec![
+            ("mean-field ODE".to_string(), o.clone()),
+            (
+                "particles, 250 000 rods × 4".to_string(),
+                part_dir.join(&name),
+            ),
+        ];
+        if ctx.quick {
+            runs[1].0 = "particles, 30 000 rods × 2".into();
+        } else if big_dir.join(&name).is_dir() {
+            runs.push(("particles, 4 000 000 rods".into(), big_dir.join(&name)));
+        }
+        for (engine, dir) in runs {
             let file = dir.join("exponents.json");
             let p = json(&file)?;
             let s = num(&p, "s", &file)?;
@@ -1340,18 +1373,30 @@ fn bell(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                 Some(x) => format!("{shape}, maximum at x = {x:.2e}"),
                 None => shape.clone(),
             };
-            let resolvable = x_m > x_min;
+            let is_ode = engine.starts_with("mean-field");
+            // the ODE is judged where its own formula's x_m is resolved; a
+            // particle run where the mean field's measured peak is
+            let target = if is_ode { Some(x_m) } else { ode_peak };
+            let resolvable = target.is_some_and(|x| x > x_min);
+            let reference = match (is_ode, ode_peak) {
+                (true, _) => format!("paper: bell; formula x_m = (wτ/p_ν)^(1/μ) = {x_m:.2e}"),
+                (false, Some(pk)) => format!("paper: bell; the mean field peaks at x = {pk:.2e}"),
+                (false, None) => "paper: bell; the mean field shows no peak".to_string(),
+            };
             out.push(verdict(
                 "bell",
                 format!(
-                    "{engine} α = {a} at s = {s:.0}: small-x shape; mean-field x_m = {x_m:.2e}, smallest x resolved 3/s = {x_min:.2e}"
+                    "{engine} α = {a} at s = {s:.0}: small-x shape (smallest x resolved 3/s = {x_min:.2e})"
                 ),
-                "paper: bell (peak at x_m)".to_string(),
+                reference,
                 found,
-                if resolvable {
-                    "x_m resolved".to_string()
-                } else {
-                    format!("x_m is {:.1} decades below 3/s", (x_min / x_m).log10())
+                match target {
+                    Some(x) if resolvable => format!("peak expected at {x:.2e}, resolved"),
+                    Some(x) => format!(
+                        "the expected peak lies {:.1} decades below 3/s",
+                        (x_min / x).log10()
+                    ),
+                    None => "no peak expected".to_string(),
                 },
                 if resolvable { "bell" } else { "— (not resolvable)" }.to_string(),
                 resolvable.then_some(shape == "bell"),
