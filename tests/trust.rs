@@ -53,7 +53,7 @@ fn tau_on_round_off_bins_is_flagged_and_the_default_window_is_not() {
 }
 
 /// A run that ends at s ≈ 11 (`--times 1,2,4`) has its default τ window at
-/// x ∈ [0.26, 2.6]: not small x, and said so.
+/// x ∈ [0.55, 5.5] (m from 6 to 60): not small x, and said so.
 #[test]
 fn a_tau_window_outside_small_x_is_flagged() {
     let tmp = tempfile::tempdir().unwrap();

@@ -696,13 +696,7 @@ fn tau_alpha(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let ode = ode_scan(ctx)?;
     for (engine, scan) in [("particles", &particles), ("mean-field ODE", &ode)] {
         let last = s_last(scan)?;
-        let why = if engine == "particles" {
-            "the particles' τ comes out 1.8–1.9 (full size, s = 400, α = 0.5–0.65), above the \
-             paper's 1.6 ± 0.1: an open gap of the reproduction"
-        } else {
-            "the mean-field ODE's τ is 1.15–1.31 (full size, s = 10⁵); the paper's 1.6 ± 0.1 \
-             is its particle simulation's, which the mean-field equations do not reproduce"
-        };
+        let particles = engine == "particles";
         for r in summary_rows(scan)?.iter().filter(|r| r[0] >= 0.5 - 1e-9) {
             out.push(
                 against_paper(
@@ -711,7 +705,21 @@ fn tau_alpha(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                     (1.6, 0.1),
                     (r[3], r[4]),
                 )
-                .known_fail(why),
+                .known_fail_if(
+                    particles && ctx.quick,
+                    "at quick size the particles end at s = 100, where τ's window m ∈ [6, 60] \
+                     is x ∈ [0.06, 0.6], past the small-x range (1.73–1.80 measured)",
+                )
+                .known_fail_if(
+                    particles && r[0] > 0.625,
+                    "at α = 0.65 the particles' τ is 1.721 ± 0.030 at s = 400 (full size), 0.02 \
+                     beyond the paper's 1.6 ± 0.1; α = 0.5–0.6 give 1.59–1.65",
+                )
+                .known_fail_if(
+                    !particles,
+                    "the mean-field ODE's τ is 1.14–1.29 at s = 10⁵ (full size): its τ(s) keeps \
+                     falling (see tau-s); the paper's 1.6 ± 0.1 is its particle simulation's",
+                ),
             );
         }
     }
@@ -864,14 +872,14 @@ fn rods_rosettes(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                 measured(dir, "tau")?,
             )
             .known_fail_if(
-                ctx.quick,
-                "at quick size the runs end at s = 150, where τ's window m ∈ [6, 60] reaches \
-                 x = 0.4, past the small-x range (rosettes 1.72 ± 0.07 measured)",
+                ctx.quick && label == "rosettes",
+                "at quick size the rosettes end at s = 150, where τ's window m ∈ [6, 60] \
+                 reaches x = 0.4, past the small-x range (1.72 ± 0.07 measured)",
             )
             .known_fail_if(
-                label == "rods",
-                "the rods' τ is 1.81 ± 0.06 at full size, above the paper's 1.6 ± 0.1 \
-                 (see tau-alpha)",
+                ctx.quick && label == "rods",
+                "at quick size the runs end at s = 100, where τ's window m ∈ [6, 60] reaches \
+                 x = 0.6 (1.73 ± 0.03 measured; 1.632 ± 0.016 at full size)",
             ),
         );
     }
