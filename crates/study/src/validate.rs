@@ -1039,8 +1039,16 @@ fn tau_s(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let ode_dir = ctx.fresh("tau-s/ode-0.55")?;
     ode(&ode_dir, |a| a.s_values = Some(s_values.clone()))?;
     analyse(&ode_dir, None)?;
-    // the mean field with the d_f the particles measure, not the theory's
-    let (df_particles, _) = measured(&particles, "df")?;
+    // the mean field with the d_f the particles measure (the default,
+    // large-mass window; the scan's own fit uses m ∈ [30, 3000]), not the
+    // theory's
+    let df_particles = crate::pipeline::analyze(
+        &crate::run_dir::RunData::load(&particles)?,
+        &Windows::default(),
+    )?
+    .exponents
+    .df
+    .ok_or_else(|| usage(format!("{}: no d_f", particles.display())))?;
     let ode_measured = ctx.fresh("tau-s/ode-0.55-measured-df")?;
     ode(&ode_measured, |a| {
         a.s_values = Some(s_values.clone());
@@ -1185,10 +1193,13 @@ const RODS_PER_S: f64 = 625.0;
 /// (asymptotic) window against max[2, 1/(1−α)], the local d_f of every
 /// size on one figure per α, the largest cluster's share against s.
 fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
-    let alphas = [0.55, 0.6, 0.65];
+    let all = [0.55, 0.6, 0.65];
     let mut out = Vec::new();
     let mut points: Vec<(f64, u64, PathBuf)> = Vec::new();
     for (n, runs) in finite_sizes(ctx.quick) {
+        // 4·10⁶ rods × 4 at α = 0.65 (6·10⁷ rod placements a run) did not
+        // fit the machine's time beside the rest of the study: not run
+        let alphas: &[f64] = if n >= 4_000_000 { &all[..2] } else { &all };
         let s_last = n as f64 / RODS_PER_S;
         let s_values: Vec<f64> = [0.05, 0.125, 0.375, 1.0]
             .iter()
@@ -1213,11 +1224,11 @@ fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
         std::fs::create_dir_all(&ctx.work)
             .io(|| format!("cannot create {}", ctx.work.display()))?;
         scan_into(&scan, &dir)?;
-        for a in alphas {
+        for &a in alphas {
             points.push((a, n, dir.join(format!("alpha-{a:.3}-n{n}"))));
         }
     }
-    for a in alphas {
+    for a in all {
         let theory = (1.0 / (1.0 - a)).max(2.0);
         let mine: Vec<&(f64, u64, PathBuf)> = points.iter().filter(|p| p.0 == a).collect();
         for (_, n, dir) in &mine {
