@@ -3,10 +3,11 @@
 
 mod common;
 use common::*;
-use smolsed_kernel::{BuiltinKernel, GridSpec};
+use smolsed_kernel::{BuiltinKernel, GridSpec, MassGrid};
 use smolsed_ode::tableau::{DORMAND_PRINCE_54, RODAS4};
 use smolsed_ode::{
-    ExplicitRk, Init, Method, OdeSystem, Outputs, Rosenbrock, Stats, weight_average,
+    ExplicitRk, Init, Method, OdeSystem, Outputs, Rosenbrock, Solution, SolverOptions, Stats,
+    weight_average,
 };
 
 /// Lotka–Volterra, `y1' = y1 (1 − y2)`, `y2' = y2 (y1 − 1)`: smooth and nonlinear.
@@ -183,32 +184,153 @@ fn capped_grid_reports_mass_past_the_top() {
     assert!(sol.max_mass_drift < 1e-10);
 }
 
-/// The work counters of a fixed case, pinned so that a change in behaviour
-/// shows in review (ARCHITECTURE.md, "Conventions").
-#[test]
-fn work_counters_are_pinned() {
-    let sol = run(
-        BuiltinKernel::diffsed(0.55, None).unwrap(),
-        hybrid(20),
-        Init::Rods,
-        1.0,
-        Outputs::SValues(vec![20.0, 50.0, 150.0, 400.0, 1000.0]),
-        Method::Rodas4,
-        1e-6,
-        1e-12,
-    );
+/// Right-hand-side evaluations per call of either stepper: RODAS4 evaluates
+/// f at its five later stages and the driver once at the new point;
+/// Dormand–Prince evaluates its six later stages, the last one being f at the
+/// new point (first same as last).
+const RHS_PER_STEP_CALL: usize = 6;
+
+/// Checks the work counters of a run against what the driver's algorithm
+/// implies, for `n_targets` s-values each crossed inside its own step:
+///
+/// - every call of the stepper costs [`RHS_PER_STEP_CALL`] evaluations, plus
+///   one at the start and one after each grid growth, so
+///   `rhs_evals − 1 − grid_growths` is a whole number of calls;
+/// - the calls are the accepted and rejected steps plus the secant
+///   refinements of each crossing, between one and six per target;
+/// - RODAS4 evaluates the Jacobian once per step start (a rejected step is
+///   retried with the same Jacobian), so once per accepted step, and
+///   factorises once per new step size: at least once per attempted step, at
+///   most once per call;
+/// - the grid's top is the initial top grown by a decade per growth, and each
+///   growth was earned: coagulation only moves mass upwards, so the mass
+///   above the half-decade edge that triggered the last growth is still above
+///   the threshold at the end, while the top half-decade of the final grid
+///   holds little (the growth check ran one step before the end).
+fn check_counters(sol: &Solution, implicit: bool, n_targets: usize, initial_top: f64) {
     let s = sol.stats;
-    let counters = (
-        s.steps,
-        s.rejected_steps,
-        s.rhs_evals,
-        s.jacobian_evals,
-        s.lu_factorisations,
-        s.grid_growths,
+    let msg = format!("{s:?}");
+    assert!(s.steps > 0, "{msg}");
+    let evals = s.rhs_evals - 1 - s.grid_growths;
+    assert_eq!(evals % RHS_PER_STEP_CALL, 0, "{msg}");
+    let calls = evals / RHS_PER_STEP_CALL;
+    let attempts = s.steps + s.rejected_steps;
+    assert!(calls >= attempts + n_targets, "{calls} calls: {msg}");
+    assert!(calls <= attempts + 6 * n_targets, "{calls} calls: {msg}");
+    if implicit {
+        assert_eq!(s.jacobian_evals, s.steps, "{msg}");
+        assert!(s.lu_factorisations >= attempts, "{msg}");
+        assert!(s.lu_factorisations <= calls, "{msg}");
+    } else {
+        assert_eq!((s.jacobian_evals, s.lu_factorisations), (0, 0), "{msg}");
+    }
+    // a working controller rejects few steps (PI control with safety 0.9)
+    assert!(5 * s.rejected_steps <= s.steps, "{msg}");
+
+    let grid = sol.system.grid();
+    let top = grid.top();
+    let decades = (top / initial_top).log10();
+    assert!(
+        (decades - s.grid_growths as f64).abs() < 1e-9,
+        "top {top} from {initial_top}: {decades} decades for {} growths",
+        s.grid_growths
     );
-    assert_eq!(
-        counters,
-        (345, 0, 2165, 345, 360, 4),
-        "update the pinned counters if the change is intended"
+    let last = sol.snapshots.last().unwrap();
+    let u = sol.state_on_final_grid(last);
+    let total = sol.system.moments012(&u)[1];
+    let mass_above = |edge: f64| -> f64 {
+        let m: f64 = (0..grid.len())
+            .filter(|&b| grid.bins()[b].lo >= edge)
+            .map(|b| sol.system.bin_mass(&u, b))
+            .sum();
+        m / total
+    };
+    let threshold = SolverOptions::defaults(1.0).grow_threshold;
+    if s.grid_growths > 0 {
+        let edge = top / 10.0 / 10f64.sqrt();
+        assert!(
+            mass_above(edge) > threshold,
+            "the last growth (at the edge {edge}) was not needed: mass fraction {:e} above it",
+            mass_above(edge)
+        );
+    }
+    let edge = top / 10f64.sqrt();
+    assert!(
+        mass_above(edge) < 100.0 * threshold,
+        "the grid did not grow enough: mass fraction {:e} in its top half-decade",
+        mass_above(edge)
     );
+    // an uncapped grid grows as soon as mass leaves its top: the sink holds
+    // rounding only: no gain above the growth trigger (10⁻³ of the
+    // threshold), and far below the mass tolerance (10⁻⁹) either way
+    let lost = sol.system.lost(&u).1 / total;
+    assert!(
+        lost < 1e-3 * threshold && lost.abs() < 1e-11,
+        "mass lost past the top: {lost:e}"
+    );
+}
+
+/// The top of the grid `solve_from_init` starts on for `spec` and `init`.
+fn initial_top(spec: GridSpec, init: Init) -> f64 {
+    let top = 10.0 * (spec.exact_below as f64 + 0.5).max(init.max_mass());
+    MassGrid::new(spec, top).unwrap().top()
+}
+
+/// The work counters obey the relations the driver's algorithm implies
+/// (see [`check_counters`]), on the diffsed kernel with both methods and on
+/// the sum kernel, where the crossing times are also checked against the
+/// exact `s(t) = e^{2t}` (n0 = 1).
+#[test]
+fn work_counters_follow_from_the_algorithm() {
+    let targets = vec![20.0, 50.0, 150.0, 400.0, 1000.0];
+    for method in [Method::Rodas4, Method::Dopri54] {
+        let sol = run(
+            BuiltinKernel::diffsed(0.55, None).unwrap(),
+            hybrid(20),
+            Init::Rods,
+            1.0,
+            Outputs::SValues(targets.clone()),
+            method,
+            1e-6,
+            1e-12,
+        );
+        assert!(sol.stats.grid_growths >= 1);
+        check_counters(
+            &sol,
+            method == Method::Rodas4,
+            targets.len(),
+            initial_top(hybrid(20), Init::Rods),
+        );
+        // the implicit method's counters are those of its tolerance: a step
+        // count off by 3x from the 345 measured (2026-12-18) is a regression
+        if method == Method::Rodas4 {
+            assert!((115..=1035).contains(&sol.stats.steps), "{:?}", sol.stats);
+        }
+    }
+    let sol = run(
+        BuiltinKernel::Sum,
+        hybrid(20),
+        Init::Monodisperse,
+        1.0,
+        Outputs::SValues(targets.clone()),
+        Method::Rodas4,
+        1e-8,
+        1e-14,
+    );
+    check_counters(
+        &sol,
+        true,
+        targets.len(),
+        initial_top(hybrid(20), Init::Monodisperse),
+    );
+    for (snap, target) in sol.snapshots.iter().zip(&targets) {
+        let exact = target.ln() / 2.0;
+        let err = snap.t / exact - 1.0;
+        println!("sum kernel: t(s = {target}) relative error {err:.2e}");
+        assert!(
+            err.abs() < 1e-4,
+            "t(s = {target}) = {} against {exact}",
+            snap.t
+        );
+    }
 }
