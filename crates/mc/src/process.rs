@@ -387,3 +387,45 @@ impl Process {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use smolsed_kernel::BuiltinKernel;
+
+    /// The row sums kept up to date event by event equal the row sums
+    /// computed from scratch, `R_c = Σ_d K̂_cd (n_d − δ_cd)`, after every
+    /// proposal (before the periodic resync at 4096 events could hide a
+    /// wrong update).
+    #[test]
+    fn incremental_row_sums_equal_the_row_sums_from_scratch() {
+        let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+        let masses: Vec<u64> = (0..8000).map(|i| 1 + (i % 2)).collect();
+        let rng = Xoshiro256PlusPlus::seed_from_u64(7);
+        let mut p = Process::new(kernel, &masses, 8000.0, rng);
+        let mut emptied = 0;
+        while p.counters.events < 4000 {
+            let t = p.next_proposal_time().unwrap();
+            let occupied = p.members.iter().filter(|m| !m.is_empty()).count();
+            p.attempt(t).unwrap();
+            if p.members.iter().filter(|m| !m.is_empty()).count() < occupied {
+                emptied += 1;
+            }
+            for c in 0..=p.top_class {
+                let scale: f64 = (0..=p.top_class)
+                    .map(|d| p.bound[c * p.n_classes + d] * p.members[d].len() as f64)
+                    .sum::<f64>()
+                    .max(1.0);
+                let (kept, fresh) = (p.row[c], p.row_of(c));
+                assert!(
+                    (kept - fresh).abs() <= 1e-9 * scale,
+                    "event {}: class {c} row {kept} against {fresh}",
+                    p.counters.events
+                );
+            }
+        }
+        // classes did empty on the way, so the update on emptying was exercised
+        assert!(emptied > 0);
+    }
+}

@@ -159,3 +159,42 @@ fn culled_trials_join_as_the_full_search_does() {
         ws.placed
     );
 }
+
+/// Exact ties: 40 parallel rods at height 0 (listed in a shuffled order of
+/// their positions) under one long rod at height 3 that crosses all of them,
+/// so every pair has the gap 3 exactly. Both searches return the tie with
+/// the lowest indices, (3, 0, 0), whatever order the grid visits the pairs
+/// in; so does the exhaustive search with the clusters' roles swapped.
+#[test]
+fn tied_gaps_go_to_the_lowest_indices() {
+    let below: Vec<Rod> = (0..40)
+        .map(|k| {
+            let y = ((k * 17) % 40) as f64 * 0.5;
+            Rod {
+                a: Vec3([0.0, y, 0.0]),
+                b: Vec3([1.0, y, 0.0]),
+            }
+        })
+        .collect();
+    let above = vec![Rod {
+        a: Vec3([0.5, -1.0, 3.0]),
+        b: Vec3([0.5, 21.0, 3.0]),
+    }];
+    let mut ws = Workspace::default();
+    assert_eq!(first_contact_exhaustive(&below, &above), Some((3.0, 0, 0)));
+    assert_eq!(first_contact(&below, &above, &mut ws), Some((3.0, 0, 0)));
+    // the long rod split into 40 pieces, one over each rod below, reversed
+    let pieces: Vec<Rod> = (0..40)
+        .rev()
+        .map(|k| {
+            let y = k as f64 * 0.5;
+            Rod {
+                a: Vec3([0.5, y - 0.25, 3.0]),
+                b: Vec3([0.5, y + 0.25, 3.0]),
+            }
+        })
+        .collect();
+    let want = first_contact_exhaustive(&below, &pieces);
+    assert_eq!(want, Some((3.0, 0, 39)));
+    assert_eq!(first_contact(&below, &pieces, &mut ws), want);
+}
