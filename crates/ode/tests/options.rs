@@ -83,3 +83,77 @@ fn lu_workspace_debug_names_its_dimension() {
     assert_eq!(lu.dim(), 3);
     assert_eq!(format!("{lu:?}"), "DenseLu { n: 3 }");
 }
+
+/// An uncapped grid starts one decade above its integer masses: K integer
+/// bins, then B cells from K + ½ to 10(K + ½) (here K = 16, B = 100; with
+/// 100 cells per decade a top 3% lower would hold 98 cells).
+#[test]
+fn an_uncapped_grid_starts_one_decade_above_its_integer_masses() {
+    let spec = GridSpec {
+        exact_below: 16,
+        bins_per_decade: 100,
+        max_mass: None,
+    };
+    let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::Constant);
+    let sol = smolsed_ode::solve_from_init(
+        spec,
+        kernel,
+        Scheme::Galerkin,
+        smolsed_ode::Init::Monodisperse,
+        1.0,
+        &smolsed_ode::Outputs::SValues(vec![1.0]),
+        &SolverOptions::defaults(1.0),
+        |_, _| {},
+    )
+    .unwrap();
+    // s0 = 1 is reached at once, on the initial grid
+    assert_eq!(sol.snapshots.len(), 1);
+    assert_eq!((sol.snapshots[0].t, sol.snapshots[0].n_bins), (0.0, 116));
+    let top = sol.system.grid().top();
+    assert!((top / 165.0 - 1.0).abs() < 1e-12, "top {top}");
+}
+
+/// Moments of one geometric cell holding the linear profile
+/// `n(ξ) = (N + 3Sξ)/2` on `x = c + hξ`, integrated by hand:
+/// M0 = N, M1 = cN + hS, M2 = N(c² + h²/3) + 2chS,
+/// M3 = N(c³ + ch²) + S(3c²h + 3h³/5).
+#[test]
+fn moments_of_a_linear_cell_profile_by_hand() {
+    let grid = MassGrid::new(
+        GridSpec {
+            exact_below: 4,
+            bins_per_decade: 5,
+            max_mass: None,
+        },
+        100.0,
+    )
+    .unwrap();
+    let b = 6;
+    let bin = grid.bins()[b];
+    assert_eq!(bin.kind, smolsed_kernel::BinKind::Cell);
+    let (c, h) = (0.5 * (bin.lo + bin.hi), 0.5 * (bin.hi - bin.lo));
+    let sys = Sectional::new(grid, Arc::new(BuiltinKernel::Constant), Scheme::Galerkin);
+    let (n, s) = (2.0, 0.3);
+    let mut u = vec![0.0; sys.dim()];
+    u[2 * b] = n;
+    u[2 * b + 1] = s;
+    let want = [
+        n,
+        c * n + h * s,
+        n * (c * c + h * h / 3.0) + 2.0 * c * h * s,
+        n * (c * c * c + c * h * h) + s * (3.0 * c * c * h + 0.6 * h * h * h),
+    ];
+    let m012 = sys.moments012(&u);
+    for p in 0..4 {
+        let got = sys.moment(&u, p as f64);
+        assert!(
+            (got / want[p] - 1.0).abs() < 1e-13,
+            "M{p} = {got} against {}",
+            want[p]
+        );
+        if p < 3 {
+            assert!((m012[p] / want[p] - 1.0).abs() < 1e-13, "moments012[{p}]");
+        }
+    }
+    assert!((sys.bin_mass(&u, b) / want[1] - 1.0).abs() < 1e-14);
+}

@@ -231,3 +231,28 @@ fn the_uniformity_test_rejects_axis_directions() {
     // the identity leaves z in place
     assert!((angles(&Rotation::identity()).0 - 1.0).abs() < 1e-15);
 }
+
+/// `Cluster::with_mass` keeps the exact monomer mass it is given, not the
+/// sum of the rods' lengths (two rods of length √2 and √3 here, mass 3 by
+/// construction), while R_g and r come from the rods as in `Cluster::new`.
+#[test]
+fn with_mass_keeps_the_given_mass() {
+    let rods = vec![
+        smolsed_particles::Rod {
+            a: Vec3([0.0, 0.0, 0.0]),
+            b: Vec3([1.0, 1.0, 0.0]),
+        },
+        smolsed_particles::Rod {
+            a: Vec3([0.0, 0.0, 1.0]),
+            b: Vec3([1.0, 1.0, 2.0]),
+        },
+    ];
+    let plain = Cluster::new(rods.clone());
+    assert!((plain.mass - (2f64.sqrt() + 3f64.sqrt())).abs() < 1e-15);
+    let exact = Cluster::with_mass(rods, 3.0);
+    assert_eq!(exact.mass, 3.0);
+    assert_eq!(
+        (exact.rg, exact.r_enc, exact.com),
+        (plain.rg, plain.r_enc, plain.com)
+    );
+}
