@@ -165,16 +165,17 @@ impl Rng {
 
 /// The tail fit's standard errors of θ and δ against the scatter of the fits
 /// to 400 independent data sets `ln φ = 0.3 − 1.2 ln x − 0.8 x + ε`,
-/// ε ~ N(0, 0.05²), at x = 0.5, 1, …, 8 (narrow bins, so no centring
-/// correction): the RMS error of the estimates over the data sets and the
+/// ε ~ N(0, 0.05²), at x = 2, 2.25, …, 6 (narrow bins, so no centring
+/// correction; over this range ln x and x are nearly collinear, so the
+/// errors are several times σ and a misplaced variance factor shows): the RMS error of the estimates over the data sets and the
 /// RMS of the reported errors agree within 15% (the ratio's standard
 /// deviation is 1/√800 ≈ 0.035, so the bound is 4σ; an error off by ×1.25
 /// fails).
 #[test]
 fn tail_fit_errors_match_the_scatter_of_independent_fits() {
     let (theta, delta) = (1.2, 0.8);
-    let xs: Vec<f64> = (1..=16).map(|k| 0.5 * k as f64).collect();
-    let window = Window { lo: 0.4, hi: 8.1 };
+    let xs: Vec<f64> = (8..=24).map(|k| 0.25 * k as f64).collect();
+    let window = Window { lo: 1.9, hi: 6.1 };
     let mut rng = Rng(0x7a11_f17e_5eed_0001);
     let sets = 400;
     let (mut d_theta, mut d_delta, mut e_theta, mut e_delta) = (0.0, 0.0, 0.0, 0.0);
