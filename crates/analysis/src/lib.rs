@@ -38,8 +38,8 @@ pub mod theory;
 
 pub use appendix::{LinearSizeCollapse, linear_size_collapse};
 pub use clusters::{
-    ClusterRecord, DfFit, BOOTSTRAP_MIN_RUNS, LocalDf, MassBin, bin_by_mass, fit_df,
-    local_df, local_df_bootstrap,
+    BOOTSTRAP_MIN_RUNS, ClusterRecord, DfFit, LocalDf, MassBin, bin_by_mass, fit_df, local_df,
+    local_df_bootstrap,
 };
 pub use distribution::{BinCount, Distribution, ScalingPoint, scaling_moment};
 pub use error::AnalysisError;

@@ -1073,10 +1073,16 @@ fn tau_s(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
             (
                 "the mean-field ODE with the particles' measured d_f",
                 c,
-                "with the particles' own d_f (2.15 at full size) the mean field comes closer \
-                 but still falls faster: +0.077 ± 0.025 (3.1 σ) at s = 400",
+                "with the particles' own d_f (2.150 at full size) the mean field comes closer \
+                 but still falls faster: +0.036 ± 0.023 (1.6 σ) at s = 150, +0.077 ± 0.025 \
+                 (3.0 σ) at s = 400",
             ),
         ] {
+            let judged_gap = if what.contains("measured") {
+                200.0
+            } else {
+                100.0
+            };
             out.push(
                 same(
                     "tau-s",
@@ -1088,7 +1094,13 @@ fn tau_s(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                     (r.1, r.2),
                     0.1,
                 )
-                .known_fail_if(a.0 > 100.0, why)
+                .known_fail_if(a.0 > judged_gap, why)
+                .known_fail_if(
+                    ctx.quick && what.contains("measured"),
+                    "at quick size (30 000 rods × 2) the particles' d_f is the crossover's, 2.45 \
+                     over m ≤ 200, not the asymptote's: the mean field with it is not the \
+                     comparison of full size",
+                )
                 .known_fail_if(
                     ctx.quick && a.0 > 75.0,
                     "at quick size (30 000 rods × 2 to s = 100) the particles' τ at s = 100 lies \
@@ -1260,8 +1272,16 @@ fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
             )
             .known_fail_if(
                 a > 0.575,
-                "above α = 0.55 the particles' d_f stays below max[2, 1/(1 − α)] at every size \
-                 run (see the table in validation/README.md, 'd_f at 16× the paper's size')",
+                "above α = 0.55 the particles' d_f at the large-mass end falls further below \
+                 max[2, 1/(1 − α)] as the clusters grow (α = 0.6: 2.48, 2.29, 2.19, 2.16 at \
+                 62 500 … 4·10⁶ rods; α = 0.65: 2.46, 2.35, 2.27 to 10⁶); only the smallest \
+                 size, still in the crossover (window shift 0.14), comes near 2.5",
+            )
+            .known_fail_if(
+                !ctx.quick && a < 0.575 && *n >= 1_000_000,
+                "at α = 0.55 the local d_f keeps falling past 1/(1 − α) = 2.22 as the clusters \
+                 grow: 2.15 (250 000 rods, m ≤ 4000), 2.08 (10⁶, m ≤ 5600), 2.07 (4·10⁶, \
+                 m ≤ 23 000), with a minimum of 2.02 at m ≈ 1500",
             ));
             out.push(verdict(
                 "finite-size",
@@ -1402,10 +1422,11 @@ fn bell(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                 (false, Some(pk)) => format!("paper: bell; the mean field peaks at x = {pk:.2e}"),
                 (false, None) => "paper: bell; the mean field shows no peak".to_string(),
             };
+            let missing = !is_ode && resolvable && shape != "bell";
             out.push(verdict(
                 "bell",
                 format!(
-                    "{engine} α = {a} at s = {s:.0}: small-x shape (smallest x resolved 3/s = {x_min:.2e})"
+                    "{engine}, α = {a} at s = {s:.0}: small-x shape (smallest x resolved 3/s = {x_min:.2e})"
                 ),
                 reference,
                 found,
@@ -1419,6 +1440,12 @@ fn bell(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                 },
                 if resolvable { "bell" } else { "— (not resolvable)" }.to_string(),
                 resolvable.then_some(shape == "bell"),
+            )
+            .known_fail_if(
+                missing,
+                "at 4·10⁶ rods to s = 6400 the particles' φ falls monotonically from x = 3/s \
+                 through the mean field's maximum (φ ∝ x^−1.6 at α = 0.3, x^−1.7 at 0.35): \
+                 no bell where the mean field has one, and none at the paper's sizes",
             ));
             phi_runs.push(dir);
         }
