@@ -173,7 +173,7 @@ fn diffsed_study() {
             smolsed_kernel::self_consistent_df(alpha)
         );
         let resolutions = [10u64, 20, 40, 80, 160];
-        let mut table: Vec<(String, u64, Vec<(f64, f64)>)> = Vec::new();
+        let mut table: Vec<Row> = Vec::new();
         for scheme in [Scheme::FixedPivot, Scheme::Galerkin] {
             for &b in &resolutions {
                 if scheme == Scheme::FixedPivot && b > 80 {
@@ -335,6 +335,9 @@ fn tau_study() {
         }
     }
 }
+
+/// A scheme's name, its bins per decade and `(t, M0)` per output.
+type Row = (String, u64, Vec<(f64, f64)>);
 
 fn main() {
     match std::env::args().nth(1).as_deref() {

@@ -36,11 +36,28 @@
 //!    of the mean logarithmic decay rates of n over its two sides, and
 //!    scaled to a largest value of 1 (a convolution commutes with the tilt,
 //!    so the output is untilted exactly); an exponential tail becomes flat;
-//! 2. every square adds to each of its outputs the a-priori bound of its
-//!    FFT rounding, `4 ε log₂L Σ_r |c_r| (‖x_r‖₂‖y_r‖₁ + ‖x_r‖₁‖y_r‖₂)`
-//!    (untilted), and every g_k whose summed bound exceeds
-//!    [`FFT_RELATIVE_BOUND`] × |g_k| is recomputed by the direct sum
-//!    (counted in `Stats::direct_fallback_bins`).
+//! 2. every square adds to each of its outputs an estimate of its FFT
+//!    rounding, [`FFT_ESTIMATE_MARGIN`] × `ε √log₂L Σ_r |c_r| ‖x_r‖₂‖y_r‖₂`
+//!    (the rms size of a length-L FFT convolution's rounding, untilted), and
+//!    every g_k whose summed estimate exceeds [`FFT_RELATIVE_BOUND`] × |g_k|
+//!    is summed again from scratch: pass `s = 1 … MAX_SPLIT` splits every
+//!    square `s` more times (each side into 2^s parts, each part with its
+//!    own tilt, so a front whose logarithm curves over a square is flat
+//!    enough over its parts) and adds only the failing outputs; the bins
+//!    that still fail are summed directly (counted in
+//!    `Stats::direct_fallback_bins`).
+//!
+//! The estimate is calibrated, not a worst-case bound. Measured against
+//! the pairwise sum from the kernel's `rate` (compensated, every term
+//! positive) on the states of the 2048-mass run at t = 1, 3, 5 and on
+//! exponential, Gaussian-front and cut-off power-law profiles (the example
+//! `fft_error`), the FFT's error never exceeded 1.8 times the rms size,
+//! including bins where the FFT had lost every digit; the margin of 100 is
+//! 55 times that, and the largest error of a gain kept from the FFT was
+//! 1.4e-14 relative. The worst-case bound
+//! `4 ε log₂L Σ_r |c_r| (‖x_r‖₂‖y_r‖₁ + ‖x_r‖₁‖y_r‖₂)` used before was
+//! 400–1400 times the measured error and sent 1255 of 2048 bins of the
+//! t = 5 state to the direct sum, where the rms estimate sends none.
 //!
 //! The tests compare the fft sums with the direct ones bin by bin, far tail
 //! included (`crates/ode/tests/discrete.rs`).
@@ -96,9 +113,37 @@ impl SumMethod {
 /// Squares and triangles with at most this many pairs are summed directly.
 pub const DIRECT_BLOCK: usize = 96 * 96;
 
-/// A g_k whose accumulated FFT rounding bound exceeds this fraction of |g_k|
-/// is recomputed by the direct sum.
+/// A g_k whose accumulated FFT rounding estimate exceeds this fraction of
+/// |g_k| is recomputed by the direct sum: the relative accuracy every gain
+/// is kept to (dimensionless).
 pub const FFT_RELATIVE_BOUND: f64 = 1e-11;
+
+/// The FFT rounding estimate is this multiple of the rms size
+/// `ε √log₂L Σ_r |c_r| ‖x_r‖₂‖y_r‖₂` of a length-L convolution's rounding;
+/// the largest measured ratio of error to rms size was 1.8 (module docs).
+pub const FFT_ESTIMATE_MARGIN: f64 = 100.0;
+
+/// First-pass gains, bound and rms size; final gains; bins per pass.
+pub(crate) type FftDiagnostic = ([Vec<f64>; 3], Vec<f64>, Vec<u64>);
+
+/// Passes that sum the gains failing the rounding estimate again on squares
+/// split once more each, before the direct sum takes the rest.
+pub const MAX_SPLIT: u32 = 4;
+
+/// The outputs a refinement pass sums: `mask[k]`, and `prefix[k]` the
+/// number selected below k.
+#[derive(Debug, Default)]
+struct Selection {
+    mask: Vec<bool>,
+    prefix: Vec<u32>,
+}
+
+impl Selection {
+    /// Whether any output in `a..=b` is selected.
+    fn any(&self, a: usize, b: usize) -> bool {
+        a <= b && self.prefix[b + 1] > self.prefix[a]
+    }
+}
 
 /// The separable form with its powers tabulated: `pow[e][m] = m^{exps[e]}`.
 #[derive(Debug, Clone)]
@@ -145,7 +190,15 @@ struct Work {
     r: Vec<Vec<f64>>,
     loss: Vec<f64>,
     gain: Vec<f64>,
+    /// Bins summed again per refinement pass, then directly (diagnostic).
+    passes: Vec<u64>,
+    /// Flops of the sums so far in this right-hand side (a count from the
+    /// loop lengths, for the choice between refinement and direct sums).
+    flops: f64,
+    /// The worst-case bound of the FFT squares' rounding per bin (diagnostic).
     err: Vec<f64>,
+    /// The rms size of the FFT squares' rounding per bin (the fallback test).
+    err_rms: Vec<f64>,
     planner: Option<RealFftPlanner<f64>>,
     tilt: Vec<f64>,
     xin: Vec<f64>,
@@ -472,14 +525,62 @@ impl Discrete {
         let n = self.n;
         w.err.clear();
         w.err.resize(n + 1, 0.0);
+        w.err_rms.clear();
+        w.err_rms.resize(n + 1, 0.0);
         if w.planner.is_none() {
             w.planner = Some(RealFftPlanner::new());
         }
-        self.triangle(form, w, 1, n + 1);
-        let mut fallbacks = 0;
+        w.flops = 0.0;
+        self.triangle(form, w, 1, n + 1, None);
+        let first_pass = w.flops;
         for k in 2..=n {
             w.gain[k] += self.diagonal_gain(w, k);
-            if w.err[k] > FFT_RELATIVE_BOUND * w.gain[k].abs() {
+        }
+        // bins whose estimate fails are summed again from scratch on squares
+        // split `split` more times (each side into 2^split parts, each part
+        // with its own tilt), then, after MAX_SPLIT passes, directly
+        let mut sel = Selection::default();
+        w.passes.clear();
+        for split in 1..=MAX_SPLIT + 1 {
+            sel.mask.clear();
+            sel.mask.extend((0..=n).map(|k| {
+                k >= 2 && FFT_ESTIMATE_MARGIN * w.err_rms[k] > FFT_RELATIVE_BOUND * w.gain[k].abs()
+            }));
+            let count = sel.mask.iter().filter(|&&b| b).count();
+            w.passes.push(count as u64);
+            if count == 0 {
+                return;
+            }
+            // a pass on 4^split times as many squares, each 2^split times
+            // smaller, costs about 2^split first passes; the direct sums of
+            // the failing bins cost 2 r k/2 flops each
+            let r = form.terms.len() as f64;
+            let direct: f64 = (0..=n).filter(|&k| sel.mask[k]).map(|k| r * k as f64).sum();
+            if split > MAX_SPLIT || direct <= first_pass * 2f64.powi(split as i32) {
+                break;
+            }
+            sel.prefix.clear();
+            sel.prefix.push(0);
+            for &b in &sel.mask {
+                let last = *sel.prefix.last().expect("starts with 0");
+                sel.prefix.push(last + u32::from(b));
+            }
+            for k in 0..=n {
+                if sel.mask[k] {
+                    w.gain[k] = 0.0;
+                    w.err_rms[k] = 0.0;
+                }
+            }
+            self.triangle(form, w, 1, n + 1, Some((&sel, split)));
+            for k in 2..=n {
+                if sel.mask[k] {
+                    w.gain[k] += self.diagonal_gain(w, k);
+                }
+            }
+        }
+        let mut fallbacks = 0;
+        for k in 2..=n {
+            if sel.mask[k] {
                 w.gain[k] = self.antidiagonal(form, w, k, 1, k) + self.diagonal_gain(w, k);
                 fallbacks += 1;
             }
@@ -487,30 +588,59 @@ impl Discrete {
         self.fallbacks.fetch_add(fallbacks, Ordering::Relaxed);
     }
 
-    /// Pairs `lo ≤ i < j < hi` with `i + j ≤ n`.
-    fn triangle(&self, form: &Form, w: &mut Work, lo: usize, hi: usize) {
+    /// Pairs `lo ≤ i < j < hi` with `i + j ≤ n`; with `sel`, only the
+    /// selected outputs, the squares split `sel.1` more times.
+    fn triangle(
+        &self,
+        form: &Form,
+        w: &mut Work,
+        lo: usize,
+        hi: usize,
+        sel: Option<(&Selection, u32)>,
+    ) {
         let n = self.n;
         if hi <= lo + 1 || 2 * lo + 1 > n {
             return;
         }
+        let kmax = (2 * hi - 3).min(n);
+        if let Some((s, _)) = sel
+            && !s.any(2 * lo + 1, kmax)
+        {
+            return;
+        }
         let len = hi - lo;
         if len * len / 2 <= DIRECT_BLOCK {
-            let kmax = (2 * hi - 3).min(n);
             for k in (2 * lo + 1)..=kmax {
+                if sel.is_some_and(|(s, _)| !s.mask[k]) {
+                    continue;
+                }
                 // i ≥ lo and j = k − i < hi ⇒ i > k − hi
                 let i0 = lo.max((k + 1).saturating_sub(hi));
                 w.gain[k] += self.antidiagonal(form, w, k, i0, hi);
+                w.flops += (2 * form.terms.len() * hi.min(k.div_ceil(2)).saturating_sub(i0)) as f64;
             }
             return;
         }
         let mid = lo + len / 2;
-        self.square(form, w, lo, mid, mid, hi);
-        self.triangle(form, w, lo, mid);
-        self.triangle(form, w, mid, hi);
+        self.square(form, w, lo, mid, mid, hi, sel);
+        self.triangle(form, w, lo, mid, sel);
+        self.triangle(form, w, mid, hi, sel);
     }
 
-    /// Pairs `i ∈ [i0, i1)`, `j ∈ [j0, j1)` (every i < j) with `i + j ≤ n`.
-    fn square(&self, form: &Form, w: &mut Work, i0: usize, i1: usize, j0: usize, j1: usize) {
+    /// Pairs `i ∈ [i0, i1)`, `j ∈ [j0, j1)` (every i < j) with `i + j ≤ n`;
+    /// with `sel`, only the selected outputs, the square split into
+    /// `4^sel.1` squares first.
+    #[allow(clippy::too_many_arguments)]
+    fn square(
+        &self,
+        form: &Form,
+        w: &mut Work,
+        i0: usize,
+        i1: usize,
+        j0: usize,
+        j1: usize,
+        sel: Option<(&Selection, u32)>,
+    ) {
         let n = self.n;
         if i0 + j0 > n {
             return;
@@ -519,8 +649,44 @@ impl Discrete {
         let (li, lj) = (i1 - i0, j1 - j0);
         let k0 = i0 + j0;
         let kmax = (i1 + j1 - 2).min(n);
-        if li * lj <= DIRECT_BLOCK || li.min(lj) < 16 {
+        if let Some((s, _)) = sel
+            && !s.any(k0, kmax)
+        {
+            return;
+        }
+        let mut direct = li * lj <= DIRECT_BLOCK || li.min(lj) < 16;
+        if let Some((s, split)) = sel
+            && !direct
+        {
+            // the direct sum of the selected outputs (at most min(li, lj)
+            // pairs each) against the FFTs of the 4^split parts, in flops
+            let cnt = (s.prefix[kmax + 1] - s.prefix[k0]) as f64;
+            let r = form.terms.len() as f64;
+            let direct_flops = 2.0 * r * cnt * li.min(lj) as f64;
+            let parts = 4f64.powi(split as i32);
+            let l = ((li + lj - 1).next_power_of_two() as f64 / 2f64.powi(split as i32)).max(2.0);
+            let ffts = (2 * form.pow.len() + 1) as f64;
+            let fft_flops = parts * ffts * (2.5 * l * l.log2() + 10.0 * l);
+            direct = direct_flops <= fft_flops;
+        }
+        if let Some((s, split)) = sel
+            && split > 0
+            && !direct
+        {
+            let (im, jm) = (i0 + li / 2, j0 + lj / 2);
+            let sub = Some((s, split - 1));
+            self.square(form, w, i0, im, j0, jm, sub);
+            self.square(form, w, i0, im, jm, j1, sub);
+            self.square(form, w, im, i1, j0, jm, sub);
+            self.square(form, w, im, i1, jm, j1, sub);
+            return;
+        }
+        let wanted = |k: usize| sel.is_none_or(|(s, _)| s.mask[k]);
+        if direct {
             for k in k0..=kmax {
+                if !wanted(k) {
+                    continue;
+                }
                 let a = i0.max((k + 1).saturating_sub(j1));
                 let b = i1.min(k + 1 - j0);
                 if b > a {
@@ -529,6 +695,7 @@ impl Discrete {
                         s += c * dot(&w.f[p][a..b], &w.r[q][n + a - k..n + b - k]);
                     }
                     w.gain[k] += s;
+                    w.flops += (2 * form.terms.len() * (b - a)) as f64;
                 }
             }
             return;
@@ -577,6 +744,8 @@ impl Discrete {
         }
         let half = len / 2 + 1;
         let ne = form.pow.len();
+        let lf = len as f64;
+        w.flops += (2 * ne + 1) as f64 * (2.5 * lf * lf.log2() + 10.0 * lf);
         let planner = w.planner.as_mut().expect("planner made in gain_fft");
         let fwd = planner.plan_fft_forward(len);
         let inv = planner.plan_fft_inverse(len);
@@ -630,12 +799,14 @@ impl Discrete {
         w.acc.clear();
         w.acc.resize(half, Complex::default());
         let mut bound = 0.0;
+        let mut rms = 0.0;
         for &(c, p, q) in &form.terms {
             let (x, y) = (&w.spec_x[p], &w.spec_y[q]);
             for ((a, xv), yv) in w.acc.iter_mut().zip(x).zip(y) {
                 *a += c * xv * yv;
             }
             bound += c.abs() * (norm_x[p].1 * norm_y[q].0 + norm_x[p].0 * norm_y[q].1);
+            rms += c.abs() * norm_x[p].1 * norm_y[q].1;
         }
         w.acc[0].im = 0.0;
         w.acc[half - 1].im = 0.0;
@@ -643,14 +814,48 @@ impl Discrete {
         inv.process_with_scratch(&mut w.acc, &mut w.out, &mut w.scratch)
             .expect("buffer lengths match the plan");
         let bound = 4.0 * f64::EPSILON * (len as f64).log2().max(1.0) * bound;
+        let rms = f64::EPSILON * (len as f64).log2().max(1.0).sqrt() * rms;
         let norm = sx * sy / len as f64;
         let bound_scale = sx * sy;
         for k in k0..=kmax {
+            if !wanted(k) {
+                continue;
+            }
             let s = k - k0;
             let untilt = 1.0 / w.tilt[s];
             w.gain[k] += w.out[s] * norm * untilt;
             w.err[k] += bound * bound_scale * untilt;
+            w.err_rms[k] += rms * bound_scale * untilt;
         }
+    }
+
+    /// The fft gains of the first pass with the worst-case bound and the
+    /// rms size of their rounding, per bin `0..=n`; the final gains; the
+    /// bins summed again by each refinement pass and directly (diagnostic).
+    pub(crate) fn fft_gain_diagnostic(&self, u: &[f64]) -> FftDiagnostic {
+        let n = self.n;
+        let form = self
+            .form
+            .as_ref()
+            .expect("the fft sums need a separable form");
+        let mut w = Work::default();
+        w.nn.resize(n + 1, 0.0);
+        for m in 1..=n {
+            w.nn[m] = u[2 * (m - 1)];
+        }
+        w.gain.resize(n + 1, 0.0);
+        w.err.resize(n + 1, 0.0);
+        w.err_rms.resize(n + 1, 0.0);
+        w.planner = Some(RealFftPlanner::new());
+        self.fill_weighted(form, &mut w);
+        self.triangle(form, &mut w, 1, n + 1, None);
+        for k in 2..=n {
+            w.gain[k] += self.diagonal_gain(&w, k);
+        }
+        let first = [w.gain.clone(), w.err.clone(), w.err_rms.clone()];
+        w.gain.iter_mut().for_each(|g| *g = 0.0);
+        self.gain_fft(form, &mut w);
+        (first, w.gain, w.passes)
     }
 
     /// Dense Jacobian, column-major over the whole state (`dim = 2(n + 1)`).

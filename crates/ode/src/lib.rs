@@ -30,7 +30,7 @@ mod system;
 pub mod tableau;
 
 pub use controller::{PiController, error_norm};
-pub use discrete::{DIRECT_BLOCK, FFT_RELATIVE_BOUND, SumMethod};
+pub use discrete::{DIRECT_BLOCK, FFT_ESTIMATE_MARGIN, FFT_RELATIVE_BOUND, MAX_SPLIT, SumMethod};
 pub use driver::{
     MAX_DENSE_UNKNOWNS, Method, Snapshot, Solution, SolverOptions, StopReason, solve,
     solve_from_init, weight_average,

@@ -226,10 +226,24 @@ impl Sectional {
     }
 
     /// Gains the fft sums recomputed directly because the FFT's rounding
-    /// bound exceeded [`crate::discrete::FFT_RELATIVE_BOUND`] of the gain
+    /// estimate exceeded [`crate::discrete::FFT_RELATIVE_BOUND`] of the gain
     /// (summed over every right-hand side so far).
     pub fn direct_fallback_bins(&self) -> u64 {
         self.discrete.as_ref().map_or(0, |d| d.fallbacks())
+    }
+
+    /// Diagnostic of the fft sums: per mass `0..=N`, the first pass's FFT
+    /// gains, the worst-case bound of their rounding and its rms size
+    /// (number per unit volume per unit time); the final gains; the number
+    /// of bins each refinement pass summed again and then the direct sum
+    /// took. `None` unless the fft sums are in use.
+    #[doc(hidden)]
+    #[allow(clippy::type_complexity)]
+    pub fn fft_gain_diagnostic(&self, u: &[f64]) -> Option<([Vec<f64>; 3], Vec<f64>, Vec<u64>)> {
+        self.discrete
+            .as_ref()
+            .filter(|d| d.uses_fft())
+            .map(|d| d.fft_gain_diagnostic(u))
     }
 
     /// The same equations on `grid`, a grown copy of this one's grid (its

@@ -67,6 +67,9 @@ fn state(n: usize, f: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>) {
     (u, nn)
 }
 
+/// A named state `n(m)`.
+type Profile = (&'static str, Box<dyn Fn(f64) -> f64>);
+
 /// Every bin's rate within 1e-9 of its gain and loss scale, on states whose
 /// counts fall through 100–300 decades (an exponential tail, a steep
 /// Gaussian front, a power law with a cut-off), for both fully discrete
@@ -75,7 +78,7 @@ fn state(n: usize, f: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>) {
 #[test]
 fn discrete_sums_match_the_pairwise_reference_bin_by_bin() {
     let n = 1500;
-    let profiles: Vec<(&str, Box<dyn Fn(f64) -> f64>)> = vec![
+    let profiles: Vec<Profile> = vec![
         ("exponential", Box::new(|m: f64| 0.3 * (-0.4 * m).exp())),
         (
             "steep front",

@@ -216,7 +216,7 @@ fn rodas4_is_accurate_on_a_stiff_problem() {
     assert!(e <= 3e-9, "RODAS4 error {e:e}");
     let y = fixed_steps(&sys, 40, 0.05, false);
     assert!(
-        !(y[0].abs() < 10.0),
+        y[0].is_nan() || y[0].abs() >= 10.0,
         "explicit steps stayed bounded: {}",
         y[0]
     );
