@@ -55,9 +55,10 @@
 //! including bins where the FFT had lost every digit; the margin of 100 is
 //! 55 times that, and the largest error of a gain kept from the FFT was
 //! 1.4e-14 relative. The worst-case bound
-//! `4 ε log₂L Σ_r |c_r| (‖x_r‖₂‖y_r‖₁ + ‖x_r‖₁‖y_r‖₂)` used before was
-//! 400–1400 times the measured error and sent 1255 of 2048 bins of the
-//! t = 5 state to the direct sum, where the rms estimate sends none.
+//! `4 ε log₂L Σ_r |c_r| (‖x_r‖₂‖y_r‖₁ + ‖x_r‖₁‖y_r‖₂)` used before was at
+//! least 115 times the measured error (1400 times on the t = 5 state) and
+//! sent 1255 of 2048 bins of the t = 5 state to the direct sum, where the
+//! rms estimate sends none.
 //!
 //! The tests compare the fft sums with the direct ones bin by bin, far tail
 //! included (`crates/ode/tests/discrete.rs`).

@@ -9,8 +9,8 @@ mod common;
 use common::*;
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
 use smolsed_ode::{
-    Init, Method, OdeError, Outputs, Scheme, Sectional, Solution, SolverOptions, SumMethod,
-    solve_from_init,
+    FFT_ESTIMATE_MARGIN, FFT_RELATIVE_BOUND, Init, Method, OdeError, Outputs, Scheme, Sectional,
+    Solution, SolverOptions, SumMethod, solve_from_init,
 };
 use std::sync::Arc;
 
@@ -339,4 +339,60 @@ fn discrete_size_guards() {
     let sol = go(discrete(5000), opt(Method::Dopri54, SumMethod::Auto)).unwrap();
     assert_eq!(sol.system.sums(), SumMethod::Fft);
     assert_eq!(sol.system.n_pairs(), 0);
+}
+
+/// The fft gains after refinement and direct fallback against the
+/// pairwise sum from `rate` (compensated, every term positive), bin by bin
+/// on 2048 masses: within [`FFT_RELATIVE_BOUND`] wherever g ≥ 1e-290 (below,
+/// subnormal numbers hold fewer digits than any sum needs), and the
+/// first-pass error within a tenth of the margin times the FFT's rms size
+/// (the calibration of the estimate holds with a factor 10 to spare).
+#[test]
+fn fft_gains_keep_their_relative_accuracy_through_the_far_tail() {
+    let n = 2048usize;
+    let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+    let grid = MassGrid::new(discrete(n as u64), n as f64).unwrap();
+    let sys = Sectional::with_sums(grid, kernel.clone(), Scheme::Galerkin, SumMethod::Fft).unwrap();
+    let profiles: Vec<Profile> = vec![
+        ("exponential", Box::new(|m: f64| 0.3 * (-0.1 * m).exp())),
+        (
+            "steep front",
+            Box::new(|m: f64| (-(m / 60.0).powi(2) - 0.02 * m).exp()),
+        ),
+        (
+            "power law, cut off",
+            Box::new(|m: f64| 1e-2 * m.powf(-1.5) * (-m / 300.0).exp()),
+        ),
+    ];
+    for (name, f) in &profiles {
+        let (u, nn) = state(n, f);
+        let ([first, _, rms], last, _) = sys.fft_gain_diagnostic(&u).unwrap();
+        for k in 2..=n {
+            let (mut s, mut c) = (0.0f64, 0.0f64);
+            for i in 1..=k / 2 {
+                let w = if 2 * i == k { 0.5 } else { 1.0 };
+                let x = w * kernel.rate(i as f64, (k - i) as f64) * nn[i] * nn[k - i];
+                let t = s + x;
+                c += if s.abs() >= x.abs() {
+                    (s - t) + x
+                } else {
+                    (x - t) + s
+                };
+                s = t;
+            }
+            let want = s + c;
+            if want >= 1e-290 {
+                let e = (last[k] - want).abs() / want;
+                assert!(e <= FFT_RELATIVE_BOUND, "{name} k = {k}: {e:.2e}");
+            }
+            assert!(
+                // (plus the direct blocks' rounding, 1e-13 of g)
+                (first[k] - want).abs()
+                    <= 0.1 * FFT_ESTIMATE_MARGIN * rms[k] + 1e-13 * want + 1e-300,
+                "{name} k = {k}: first-pass error {:.2e}, rms size {:.2e}",
+                (first[k] - want).abs(),
+                rms[k]
+            );
+        }
+    }
 }
