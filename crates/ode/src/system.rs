@@ -55,7 +55,8 @@ pub struct Stats {
     /// Wall time spent building pair tables, in seconds.
     pub table_seconds: f64,
     /// Fully discrete fft sums: gains recomputed by the direct sum because
-    /// the FFT's rounding estimate exceeded 1e-11 of the gain, over all
+    /// the FFT's rounding estimate still exceeded 1e-11 of the gain after
+    /// the refinement passes (or they would have cost more), over all
     /// right-hand sides (0 for other sums).
     #[serde(default)]
     pub direct_fallback_bins: u64,
