@@ -537,6 +537,13 @@ impl Discrete {
         for k in 2..=n {
             w.gain[k] += self.diagonal_gain(w, k);
         }
+        // above twice the largest occupied mass no pair lands: those gains
+        // are exactly zero (the FFT leaves its rounding there)
+        let top = (1..=n).rev().find(|&m| w.nn[m] != 0.0).unwrap_or(0);
+        for k in (2 * top + 1).max(2)..=n {
+            w.gain[k] = 0.0;
+            w.err_rms[k] = 0.0;
+        }
         // bins whose estimate fails are summed again from scratch on squares
         // split `split` more times (each side into 2^split parts, each part
         // with its own tilt), then, after MAX_SPLIT passes, directly
