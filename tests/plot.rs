@@ -39,8 +39,8 @@ fn run_and_scan_directories_get_their_figures() {
     ]);
     ok(&["run", "--out", "ode"]);
     ok(&["mc", "--particles", "50000", "--out", "mc"]);
-    // a run this small has no settled d_f: plot draws the rest, and
-    // exponents.json says why d_f is not trusted (its window a mass range)
+    // a run this small has too few clusters for the default d_f window:
+    // plot draws the rest, and exponents.json says why d_f is missing
     ok(&[
         "particles",
         "--monomers",
@@ -56,12 +56,13 @@ fn run_and_scan_directories_get_their_figures() {
     let e: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(p.join("tiny/exponents.json")).unwrap())
             .unwrap();
-    assert_eq!(e["df_trust"]["ok"], false, "{e}");
+    assert!(e["df"].is_null(), "{e}");
+    assert_eq!(e["df_trust"]["fitted"], false, "{e}");
     assert!(
         e["df_trust"]["reasons"][0]
             .as_str()
             .unwrap()
-            .contains("m ∈ ["),
+            .contains("factor-2 mass bins from m = 10 up with 1000 clusters"),
         "{e}"
     );
     ok(&["analyze", "pa", "--df-window", "5:300"]);
