@@ -1209,9 +1209,6 @@ fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
     let mut out = Vec::new();
     let mut points: Vec<(f64, u64, PathBuf)> = Vec::new();
     for (n, runs) in finite_sizes(ctx.quick) {
-        // 4·10⁶ rods × 4 at α = 0.65 (6·10⁷ rod placements a run) did not
-        // fit the machine's time beside the rest of the study: not run
-        let alphas: &[f64] = if n >= 4_000_000 { &all[..2] } else { &all };
         let s_last = n as f64 / RODS_PER_S;
         let s_values: Vec<f64> = [0.05, 0.125, 0.375, 1.0]
             .iter()
@@ -1220,7 +1217,7 @@ fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
             .collect();
         let scan = Scan::new(
             Engine::Particles,
-            alphas.to_vec(),
+            all.to_vec(),
             None,
             None,
             Some(vec![n]),
@@ -1236,7 +1233,7 @@ fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
         std::fs::create_dir_all(&ctx.work)
             .io(|| format!("cannot create {}", ctx.work.display()))?;
         scan_into(&scan, &dir)?;
-        for &a in alphas {
+        for a in all {
             points.push((a, n, dir.join(format!("alpha-{a:.3}-n{n}"))));
         }
     }
@@ -1274,7 +1271,7 @@ fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
                 a > 0.575,
                 "above α = 0.55 the particles' d_f at the large-mass end falls further below \
                  max[2, 1/(1 − α)] as the clusters grow (α = 0.6: 2.48, 2.29, 2.19, 2.16 at \
-                 62 500 … 4·10⁶ rods; α = 0.65: 2.46, 2.35, 2.27 to 10⁶); only the smallest \
+                 62 500 … 4·10⁶ rods; α = 0.65: 2.46, 2.35, 2.27, 2.15); only the smallest \
                  size, still in the crossover (window shift 0.14), comes near 2.5",
             )
             .known_fail_if(
