@@ -108,23 +108,38 @@ pub struct Exponents {
     /// Systematic error of τ: the largest change over the window family
     /// (`smolsed_analysis::TAU_FAMILY_LO` × `TAU_FAMILY_HI` scalings of
     /// the window's ends).
-    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    #[serde(
+        default = "crate::run_dir::nan",
+        deserialize_with = "crate::run_dir::nan_if_null"
+    )]
     pub tau_sys: f64,
     /// The family: `[lo, hi, τ, τ_err, bins]` of each window.
     #[serde(default)]
     pub tau_windows: Vec<[f64; 5]>,
     /// The largest change of τ when one bin of the window is left out.
-    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    #[serde(
+        default = "crate::run_dir::nan",
+        deserialize_with = "crate::run_dir::nan_if_null"
+    )]
     pub tau_max_bin_shift: f64,
     /// x of that bin.
-    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    #[serde(
+        default = "crate::run_dir::nan",
+        deserialize_with = "crate::run_dir::nan_if_null"
+    )]
     pub tau_max_bin_x: f64,
     /// The paper's recipe (fig. 2): one least-squares fit of ln φ against
     /// ln x to the bins of every output overlaid, x ≤ 10⁻².
-    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    #[serde(
+        default = "crate::run_dir::nan",
+        deserialize_with = "crate::run_dir::nan_if_null"
+    )]
     pub tau_paper_recipe: f64,
     /// Its standard error from the residuals.
-    #[serde(default, deserialize_with = "crate::run_dir::nan_if_null")]
+    #[serde(
+        default = "crate::run_dir::nan",
+        deserialize_with = "crate::run_dir::nan_if_null"
+    )]
     pub tau_paper_recipe_err: f64,
     /// Bins (of all outputs) it fitted.
     #[serde(default)]

@@ -191,6 +191,12 @@ pub fn copy_dir(from: &Path, to: &Path) -> Result<()> {
     Ok(())
 }
 
+/// NaN: the serde default of a number absent from an older file (never 0,
+/// which would read as a measured value).
+pub fn nan() -> f64 {
+    f64::NAN
+}
+
 /// Reads a JSON number, or `null` as NaN (JSON has no NaN: serde_json
 /// writes a NaN as `null`, so a value that was NaN reads back as NaN).
 pub fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {

@@ -16,7 +16,7 @@ mod meta;
 mod tables;
 
 pub use files::{
-    OWNED, check_out_dir, copy_dir, nan_if_null, owned_entries, prepare_run_dir, read_config,
+    OWNED, check_out_dir, copy_dir, nan, nan_if_null, owned_entries, prepare_run_dir, read_config,
     read_json, write_atomic, write_json, write_json_ordered,
 };
 pub use meta::*;
