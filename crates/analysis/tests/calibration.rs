@@ -4,22 +4,9 @@
 //! error and 95% at two, and the local d_f of `local_df` must scatter as its
 //! stated error says. An error bar inflated or shrunk by a factor 1.5 fails.
 
+mod common;
+use common::Rng;
 use smolsed_analysis::{ClusterRecord, bin_by_mass, fit_df, local_df};
-
-/// xorshift64* with Box–Muller normals.
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
-}
 
 const DF: f64 = 2.2;
 /// Scatter of ln R_g about the power law of each cluster.

@@ -4,6 +4,8 @@
 //! data gets, and the tail fit's standard errors against the scatter of
 //! fits to independent synthetic data sets.
 
+mod common;
+use common::Rng;
 use smolsed_analysis::{
     AnalysisError, ClusterRecord, ScalingPoint, Window, bin_by_mass, collapse_spread,
     cumulative_tail, fit_df, fit_line, fit_tail, local_slopes,
@@ -145,21 +147,6 @@ fn collapse_spread_names_the_overlap_it_missed() {
             data_lo, data_hi, ..
         }) => assert_eq!((data_lo, data_hi), (2.0, 8.0)),
         other => panic!("{other:?}"),
-    }
-}
-
-/// xorshift64* with Box–Muller normals.
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
     }
 }
 

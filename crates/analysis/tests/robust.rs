@@ -5,6 +5,8 @@
 //! run-bootstrap error of the local d_f against the scatter of
 //! independent data sets, and the largest cluster's share.
 
+mod common;
+use common::Rng;
 use smolsed_analysis::{
     ClusterRecord, DF_MIN_BIN_CLUSTERS, DF_WINDOW_BINS, ScalingPoint, Window, asymptotic_df_window,
     bin_by_mass, fit_df_asymptotic, fit_tau_pooled, largest_fraction, local_df, local_df_bootstrap,
@@ -167,21 +169,6 @@ fn the_d_f_window_sits_at_the_large_mass_end() {
     assert!(wide.fit.df > 2.15, "{wide:?}");
     let (low, _) = fit_df_asymptotic(&recs, Some((20.0, 300.0)), 50).unwrap();
     assert!(low.sys > 0.1, "a window across the crossover: {low:?}");
-}
-
-/// xorshift64* with Box–Muller normals.
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
 }
 
 /// Runs whose clusters share their run's fluctuation: each run has its own
