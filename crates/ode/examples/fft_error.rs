@@ -54,7 +54,8 @@ fn report(name: &str, kernel: Arc<dyn Kernel>, nn: &[f64]) {
     for m in 1..=n {
         u[2 * (m - 1)] = nn[m];
     }
-    let ([fft, apriori, rms], last, passes) = sys.fft_gain_diagnostic(&u).unwrap();
+    let d = sys.fft_gain_diagnostic(&u).unwrap();
+    let (fft, apriori, rms, last, passes) = (&d.first, &d.bound, &d.rms, &d.gains, &d.passes);
     let want = reference(kernel.as_ref(), nn);
     let (mut worst, mut worst_k, mut r_apriori, mut r_rms) = (0.0f64, 0, 0.0f64, 0.0f64);
     let (mut fb_apriori, mut bins) = (0, 0);
@@ -97,13 +98,13 @@ fn report(name: &str, kernel: Arc<dyn Kernel>, nn: &[f64]) {
             if e > worst_final {
                 (worst_final, at) = (e, k);
             }
-            if want[k] >= 1e-290 {
+            if want[k] * d.accuracy.0 >= d.accuracy.1 * d.loss[k] {
                 normal = normal.max(e);
             }
         }
     }
     println!(
-        "  final gains: worst relative error {worst_final:.2e} at k = {at} (g = {:.1e}), {normal:.2e} where g ≥ 1e-290; bins failing the estimate before refinement pass 1, 2, …, then summed directly: {passes:?}",
+        "  final gains: worst relative error {worst_final:.2e} at k = {at} (g = {:.1e}), {normal:.2e} where g is above the floor (FFT_NUMBER_FLOOR · M0 · L_k); bins failing the estimate before refinement pass 1, 2, …, then summed directly: {passes:?}",
         want[at]
     );
     let smallest = want[2..]

@@ -119,13 +119,59 @@ pub const DIRECT_BLOCK: usize = 96 * 96;
 /// is kept to (dimensionless).
 pub const FFT_RELATIVE_BOUND: f64 = 1e-11;
 
+/// Gains need no relative accuracy below a floor: an FFT gain is kept
+/// when its rounding estimate is within [`FFT_RELATIVE_BOUND`] of
+/// `|g_k| + FFT_NUMBER_FLOOR · M0 · L_k`, `M0 = Σ n_m` and `L_k` the
+/// loss rate of mass k (dimensionless). A gain error `δ` moves `n_k` by
+/// about `δ / L_k` before the loss relaxes it, so a bin's absolute error
+/// from the floor is at most about `FFT_RELATIVE_BOUND · FFT_NUMBER_FLOOR · M0`
+/// (1e-51 of the total number): every `n_k` above `1e-30 M0` keeps its
+/// relative accuracy, and the bins ahead of a steep front, whose gains
+/// are many decades below anything the solver controls, are not summed
+/// again pair by pair.
+pub const FFT_NUMBER_FLOOR: f64 = 1e-40;
+
+/// In a run, the gains are kept to this fraction of what the step
+/// controller accepts: an FFT gain is kept when its rounding estimate is
+/// within `FFT_TOLERANCE_FRACTION · (rtol |g_k| + atol L_k)` (and within the
+/// tighter of that and the bounds above). A gain error `δ ≤ f·atol·L_k`
+/// moves `n_k` by at most about `f·atol` however long it acts (the loss
+/// relaxes it on the time `1/L_k`), so the sums' error stays a thousandth
+/// of the local error the solver allows in every bin; bins below `atol`
+/// are not controlled by the solver at all (their counts are the step's
+/// rounding), and summing their gains pair by pair would buy nothing
+/// (dimensionless).
+pub const FFT_TOLERANCE_FRACTION: f64 = 1e-3;
+
 /// The FFT rounding estimate is this multiple of the rms size
 /// `ε √log₂L Σ_r |c_r| ‖x_r‖₂‖y_r‖₂` of a length-L convolution's rounding;
 /// the largest measured ratio of error to rms size was 1.8 (module docs).
 pub const FFT_ESTIMATE_MARGIN: f64 = 100.0;
 
-/// First-pass gains, bound and rms size; final gains; bins per pass.
-pub(crate) type FftDiagnostic = ([Vec<f64>; 3], Vec<f64>, Vec<u64>);
+/// What the fft sums did on one state, per mass `0..=N` (number per unit
+/// volume per unit time, except where said): the diagnostic of
+/// [`crate::Sectional::fft_gain_diagnostic`].
+#[derive(Debug, Clone)]
+pub struct FftDiagnostic {
+    /// Gains of the first pass (FFT squares and direct blocks).
+    pub first: Vec<f64>,
+    /// Worst-case bound of the first pass's FFT rounding,
+    /// `4ε log₂L Σ|c_r|(‖x‖₂‖y‖₁ + ‖x‖₁‖y‖₂)` summed over the squares.
+    pub bound: Vec<f64>,
+    /// The rms size of that rounding, `ε √log₂L Σ|c_r| ‖x‖₂‖y‖₂`.
+    pub rms: Vec<f64>,
+    /// Final gains, after the refinement passes and the direct sums.
+    pub gains: Vec<f64>,
+    /// Bins summed again by each refinement pass, then directly (counts).
+    pub passes: Vec<u64>,
+    /// Loss rates `L_k = Σ_j K_kj n_j` (per unit time).
+    pub loss: Vec<f64>,
+    /// `(rel, abs)`: a gain was kept from the FFT when its rounding
+    /// estimate was below `rel |g_k| + abs L_k` (`abs` a number per unit
+    /// volume; without a run's tolerances `rel = FFT_RELATIVE_BOUND`,
+    /// `abs = FFT_RELATIVE_BOUND · FFT_NUMBER_FLOOR · M0`).
+    pub accuracy: (f64, f64),
+}
 
 /// Passes that sum the gains failing the rounding estimate again on squares
 /// split once more each, before the direct sum takes the rest.
@@ -166,6 +212,9 @@ pub(crate) struct Discrete {
     diag: Vec<f64>,
     work: Mutex<Work>,
     fallbacks: AtomicU64,
+    /// The run's `(rtol, atol)`, when the gains may be as loose as
+    /// [`FFT_TOLERANCE_FRACTION`] of them.
+    tolerance: Option<(f64, f64)>,
 }
 
 impl Clone for Discrete {
@@ -178,6 +227,7 @@ impl Clone for Discrete {
             diag: self.diag.clone(),
             work: Mutex::new(Work::default()),
             fallbacks: AtomicU64::new(self.fallbacks.load(Ordering::Relaxed)),
+            tolerance: self.tolerance,
         }
     }
 }
@@ -189,6 +239,9 @@ struct Work {
     f: Vec<Vec<f64>>,
     /// `r[e][t] = f[e][n − t]` (the larger mass read forwards).
     r: Vec<Vec<f64>>,
+    /// Suffix sums of `m^e n_m` and `m^{e+1} n_m` for the sink.
+    suf1: Vec<Vec<f64>>,
+    suf2: Vec<Vec<f64>>,
     loss: Vec<f64>,
     gain: Vec<f64>,
     /// Bins summed again per refinement pass, then directly (diagnostic).
@@ -282,6 +335,27 @@ impl Discrete {
             diag,
             work: Mutex::new(Work::default()),
             fallbacks: AtomicU64::new(0),
+            tolerance: None,
+        }
+    }
+
+    /// Lets the fft gains be as loose as [`FFT_TOLERANCE_FRACTION`] of the
+    /// run's tolerances `rtol` (relative) and `atol` (number per unit volume).
+    pub(crate) fn set_tolerance(&mut self, rtol: f64, atol: f64) {
+        self.tolerance = Some((rtol, atol));
+    }
+
+    /// The accuracy the fft gains are kept to, `(rel, abs)`: a gain is kept
+    /// when its rounding estimate is below `rel |g_k| + abs L_k`. `m0` is
+    /// the state's total number.
+    fn gain_accuracy(&self, m0: f64) -> (f64, f64) {
+        let floor = FFT_RELATIVE_BOUND * FFT_NUMBER_FLOOR * m0;
+        match self.tolerance {
+            None => (FFT_RELATIVE_BOUND, floor),
+            Some((rtol, atol)) => (
+                FFT_RELATIVE_BOUND.max(FFT_TOLERANCE_FRACTION * rtol),
+                floor.max(FFT_TOLERANCE_FRACTION * atol),
+            ),
         }
     }
 
@@ -383,13 +457,18 @@ impl Discrete {
     /// plus the diagonal pair when `2i > n`. Computed directly (not as the
     /// collisions less the births) so that it is exactly zero when nothing
     /// can leave and never carries the others' rounding.
-    fn sink_suffix(&self, form: &Form, w: &Work) -> (f64, f64) {
+    fn sink_suffix(&self, form: &Form, w: &mut Work) -> (f64, f64) {
         let n = self.n;
         let ne = form.pow.len();
-        // sufs[e][m], m = 1..=n+1
-        let mut s1 = vec![vec![0.0; n + 2]; ne];
-        let mut s2 = vec![vec![0.0; n + 2]; ne];
+        // suffix sums s1[e][m], s2[e][m], m = 1..=n+1 (buffers kept in `w`)
+        let (mut s1, mut s2) = (std::mem::take(&mut w.suf1), std::mem::take(&mut w.suf2));
+        s1.resize_with(ne, Vec::new);
+        s2.resize_with(ne, Vec::new);
         for e in 0..ne {
+            s1[e].resize(n + 2, 0.0);
+            s2[e].resize(n + 2, 0.0);
+            s1[e][n + 1] = 0.0;
+            s2[e][n + 1] = 0.0;
             for m in (1..=n).rev() {
                 s1[e][m] = s1[e][m + 1] + w.f[e][m];
                 s2[e][m] = s2[e][m + 1] + m as f64 * w.f[e][m];
@@ -413,6 +492,7 @@ impl Discrete {
                 sm += 2.0 * i as f64 * r;
             }
         }
+        (w.suf1, w.suf2) = (s1, s2);
         (sn, sm)
     }
 
@@ -549,10 +629,12 @@ impl Discrete {
         // with its own tilt), then, after MAX_SPLIT passes, directly
         let mut sel = Selection::default();
         w.passes.clear();
+        let (rel, abs) = self.gain_accuracy(w.nn.iter().sum::<f64>());
         for split in 1..=MAX_SPLIT + 1 {
             sel.mask.clear();
             sel.mask.extend((0..=n).map(|k| {
-                k >= 2 && FFT_ESTIMATE_MARGIN * w.err_rms[k] > FFT_RELATIVE_BOUND * w.gain[k].abs()
+                k >= 2
+                    && FFT_ESTIMATE_MARGIN * w.err_rms[k] > rel * w.gain[k].abs() + abs * w.loss[k]
             }));
             let count = sel.mask.iter().filter(|&&b| b).count();
             w.passes.push(count as u64);
@@ -839,7 +921,8 @@ impl Discrete {
 
     /// The fft gains of the first pass with the worst-case bound and the
     /// rms size of their rounding, per bin `0..=n`; the final gains; the
-    /// bins summed again by each refinement pass and directly (diagnostic).
+    /// bins summed again by each refinement pass and directly; the loss
+    /// rates `L_k` (diagnostic).
     pub(crate) fn fft_gain_diagnostic(&self, u: &[f64]) -> FftDiagnostic {
         let n = self.n;
         let form = self
@@ -855,15 +938,25 @@ impl Discrete {
         w.err.resize(n + 1, 0.0);
         w.err_rms.resize(n + 1, 0.0);
         w.planner = Some(RealFftPlanner::new());
+        w.loss.resize(n + 1, 0.0);
         self.fill_weighted(form, &mut w);
+        self.loss_prefix(form, &mut w);
         self.triangle(form, &mut w, 1, n + 1, None);
         for k in 2..=n {
             w.gain[k] += self.diagonal_gain(&w, k);
         }
-        let first = [w.gain.clone(), w.err.clone(), w.err_rms.clone()];
+        let (first, bound, rms) = (w.gain.clone(), w.err.clone(), w.err_rms.clone());
         w.gain.iter_mut().for_each(|g| *g = 0.0);
         self.gain_fft(form, &mut w);
-        (first, w.gain, w.passes)
+        FftDiagnostic {
+            first,
+            bound,
+            rms,
+            gains: w.gain,
+            passes: w.passes,
+            accuracy: self.gain_accuracy(w.nn.iter().sum::<f64>()),
+            loss: w.loss,
+        }
     }
 
     /// Dense Jacobian, column-major over the whole state (`dim = 2(n + 1)`).

@@ -270,7 +270,8 @@ pub fn solve(
     let start = Instant::now();
     let mut stats = Stats::default();
     let table_start = Instant::now();
-    let mut sys = Sectional::with_sums(grid, kernel.clone(), scheme, options.sums)?;
+    let mut sys = Sectional::with_sums(grid, kernel.clone(), scheme, options.sums)?
+        .with_gain_tolerance(options.rtol, options.atol);
     stats.table_seconds += table_start.elapsed().as_secs_f64();
     assert_eq!(u0.len(), sys.dim(), "initial state does not match the grid");
     check_dense_size(options.method, sys.dim())?;

@@ -30,7 +30,10 @@ mod system;
 pub mod tableau;
 
 pub use controller::{PiController, error_norm};
-pub use discrete::{DIRECT_BLOCK, FFT_ESTIMATE_MARGIN, FFT_RELATIVE_BOUND, MAX_SPLIT, SumMethod};
+pub use discrete::{
+    DIRECT_BLOCK, FFT_ESTIMATE_MARGIN, FFT_NUMBER_FLOOR, FFT_RELATIVE_BOUND,
+    FFT_TOLERANCE_FRACTION, FftDiagnostic, MAX_SPLIT, SumMethod,
+};
 pub use driver::{
     MAX_DENSE_UNKNOWNS, Method, Snapshot, Solution, SolverOptions, StopReason, solve,
     solve_from_init, weight_average,

@@ -216,6 +216,18 @@ impl Sectional {
         Ok(Self::build(grid, kernel, scheme, sums, None))
     }
 
+    /// The same equations with the fft gains kept to
+    /// [`crate::discrete::FFT_TOLERANCE_FRACTION`] of a run's tolerances
+    /// `rtol` and `atol` (number per unit volume) rather than to
+    /// [`crate::discrete::FFT_RELATIVE_BOUND`] everywhere; no effect on the
+    /// other sums. The driver sets it from its [`crate::SolverOptions`].
+    pub fn with_gain_tolerance(mut self, rtol: f64, atol: f64) -> Self {
+        if let Some(d) = &mut self.discrete {
+            d.set_tolerance(rtol, atol);
+        }
+        self
+    }
+
     /// The sums in use: `Tables`, `Direct` or `Fft`.
     pub fn sums(&self) -> SumMethod {
         match &self.discrete {
@@ -232,14 +244,12 @@ impl Sectional {
         self.discrete.as_ref().map_or(0, |d| d.fallbacks())
     }
 
-    /// Diagnostic of the fft sums: per mass `0..=N`, the first pass's FFT
-    /// gains, the worst-case bound of their rounding and its rms size
-    /// (number per unit volume per unit time); the final gains; the number
-    /// of bins each refinement pass summed again and then the direct sum
-    /// took. `None` unless the fft sums are in use.
+    /// Diagnostic of the fft sums on state `u`: the first pass's gains with
+    /// the bound and rms size of their rounding, the final gains, the bins
+    /// each refinement pass and the direct sum took, the loss rates.
+    /// `None` unless the fft sums are in use.
     #[doc(hidden)]
-    #[allow(clippy::type_complexity)]
-    pub fn fft_gain_diagnostic(&self, u: &[f64]) -> Option<([Vec<f64>; 3], Vec<f64>, Vec<u64>)> {
+    pub fn fft_gain_diagnostic(&self, u: &[f64]) -> Option<crate::FftDiagnostic> {
         self.discrete
             .as_ref()
             .filter(|d| d.uses_fft())

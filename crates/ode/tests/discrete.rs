@@ -9,8 +9,9 @@ mod common;
 use common::*;
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
 use smolsed_ode::{
-    FFT_ESTIMATE_MARGIN, FFT_RELATIVE_BOUND, Init, Method, OdeError, Outputs, Scheme, Sectional,
-    Solution, SolverOptions, SumMethod, solve_from_init,
+    FFT_ESTIMATE_MARGIN, FFT_NUMBER_FLOOR, FFT_RELATIVE_BOUND, FFT_TOLERANCE_FRACTION, Init,
+    Method, OdeError, Outputs, Scheme, Sectional, Solution, SolverOptions, SumMethod,
+    solve_from_init,
 };
 use std::sync::Arc;
 
@@ -70,7 +71,8 @@ fn state(n: usize, f: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>) {
 /// A named state `n(m)`.
 type Profile = (&'static str, Box<dyn Fn(f64) -> f64>);
 
-/// Every bin's rate within 1e-9 of its gain and loss scale, on states whose
+/// Every bin's rate within 1e-9 of its gain and loss scale (or of the
+/// gain floor `FFT_NUMBER_FLOOR · M0 · L_k`), on states whose
 /// counts fall through 100–300 decades (an exponential tail, a steep
 /// Gaussian front, a power law with a cut-off), for both fully discrete
 /// sums and every built-in kernel, at sizes where the fft sums use several
@@ -102,8 +104,10 @@ fn discrete_sums_match_the_pairwise_reference_bin_by_bin() {
                 let mut du = vec![0.0; u.len()];
                 sys.rhs(&u, &mut du);
                 let mut worst = 0.0f64;
+                // below the floor a gain is kept to an absolute accuracy
+                let floor = FFT_NUMBER_FLOOR * nn.iter().sum::<f64>();
                 for k in 1..=n {
-                    let scale = gain[k].abs() + (nn[k] * loss[k]).abs();
+                    let scale = gain[k].abs() + (nn[k] * loss[k]).abs() + floor * loss[k];
                     if scale < 1e-300 {
                         continue;
                     }
@@ -343,8 +347,10 @@ fn discrete_size_guards() {
 
 /// The fft gains after refinement and direct fallback against the
 /// pairwise sum from `rate` (compensated, every term positive), bin by bin
-/// on 2048 masses: within [`FFT_RELATIVE_BOUND`] wherever g ≥ 1e-290 (below,
-/// subnormal numbers hold fewer digits than any sum needs), and the
+/// on 2048 masses: within [`FFT_RELATIVE_BOUND`] of `|g| + FFT_NUMBER_FLOOR ·
+/// M0 · L_k` wherever g ≥ 1e-290 (subnormal numbers hold fewer digits than
+/// any sum needs) — or, with a run's tolerances, within
+/// `FFT_TOLERANCE_FRACTION · (rtol |g| + atol L_k)` — and the
 /// first-pass error within a tenth of the margin times the FFT's rms size
 /// (the calibration of the estimate holds with a factor 10 to spare).
 #[test]
@@ -352,7 +358,10 @@ fn fft_gains_keep_their_relative_accuracy_through_the_far_tail() {
     let n = 2048usize;
     let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
     let grid = MassGrid::new(discrete(n as u64), n as f64).unwrap();
-    let sys = Sectional::with_sums(grid, kernel.clone(), Scheme::Galerkin, SumMethod::Fft).unwrap();
+    let strict =
+        Sectional::with_sums(grid, kernel.clone(), Scheme::Galerkin, SumMethod::Fft).unwrap();
+    // as in a run at rtol 1e-6, atol 1e-12: gains to 1e-9 |g| + 1e-15 L_k
+    let tolerant = strict.clone().with_gain_tolerance(1e-6, 1e-12);
     let profiles: Vec<Profile> = vec![
         ("exponential", Box::new(|m: f64| 0.3 * (-0.1 * m).exp())),
         (
@@ -364,9 +373,11 @@ fn fft_gains_keep_their_relative_accuracy_through_the_far_tail() {
             Box::new(|m: f64| 1e-2 * m.powf(-1.5) * (-m / 300.0).exp()),
         ),
     ];
-    for (name, f) in &profiles {
+    for ((name, f), sys) in profiles.iter().flat_map(|p| [(p, &strict), (p, &tolerant)]) {
         let (u, nn) = state(n, f);
-        let ([first, _, rms], last, _) = sys.fft_gain_diagnostic(&u).unwrap();
+        let d = sys.fft_gain_diagnostic(&u).unwrap();
+        let (first, rms, last) = (&d.first, &d.rms, &d.gains);
+        let mut floored = 0;
         for k in 2..=n {
             let (mut s, mut c) = (0.0f64, 0.0f64);
             for i in 1..=k / 2 {
@@ -381,9 +392,27 @@ fn fft_gains_keep_their_relative_accuracy_through_the_far_tail() {
                 s = t;
             }
             let want = s + c;
+            let (rel, abs) = d.accuracy;
+            if std::ptr::eq(sys, &strict) {
+                assert_eq!((rel, abs), (FFT_RELATIVE_BOUND, abs));
+            } else {
+                assert_eq!(
+                    (rel, abs),
+                    (
+                        FFT_TOLERANCE_FRACTION * 1e-6,
+                        FFT_TOLERANCE_FRACTION * 1e-12
+                    )
+                );
+            }
+            let floor = abs * d.loss[k];
+            assert!(floor > 0.0, "{name} k = {k}: floor {floor:.2e}");
+            let e = (last[k] - want).abs();
             if want >= 1e-290 {
-                let e = (last[k] - want).abs() / want;
-                assert!(e <= FFT_RELATIVE_BOUND, "{name} k = {k}: {e:.2e}");
+                assert!(
+                    e <= rel * want + floor,
+                    "{name} k = {k}: {e:.2e} for g = {want:.2e}, floor {floor:.2e}"
+                );
+                floored += usize::from(rel * want < floor);
             }
             assert!(
                 // (plus the direct blocks' rounding, 1e-13 of g)
@@ -393,6 +422,10 @@ fn fft_gains_keep_their_relative_accuracy_through_the_far_tail() {
                 (first[k] - want).abs(),
                 rms[k]
             );
+        }
+        // the front's far side lies below the floor: that branch is tested
+        if *name == "steep front" {
+            assert!(floored > 100, "{name}: {floored} bins below the floor");
         }
     }
 }
