@@ -67,7 +67,7 @@ use realfft::RealFftPlanner;
 use realfft::num_complex::Complex;
 use smolsed_kernel::{Kernel, SeparableForm};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 /// How the sums of the fully discrete equations are evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -215,7 +215,15 @@ pub(crate) struct Discrete {
     /// The run's `(rtol, atol)`, when the gains may be as loose as
     /// [`FFT_TOLERANCE_FRACTION`] of them.
     tolerance: Option<(f64, f64)>,
+    /// Masses `1..=active` are integrated (see `advance_active`).
+    active: AtomicUsize,
+    /// With an active range: the sink number it may lose per doubling and
+    /// the sink's number when it last grew.
+    active_growth: Option<(f64, f64)>,
 }
+
+/// The smallest active range of the fft sums (masses).
+pub const ACTIVE_MIN: usize = 64;
 
 impl Clone for Discrete {
     fn clone(&self) -> Self {
@@ -228,12 +236,16 @@ impl Clone for Discrete {
             work: Mutex::new(Work::default()),
             fallbacks: AtomicU64::new(self.fallbacks.load(Ordering::Relaxed)),
             tolerance: self.tolerance,
+            active: AtomicUsize::new(self.active()),
+            active_growth: self.active_growth,
         }
     }
 }
 
 #[derive(Default)]
 struct Work {
+    /// The masses of this evaluation, `1..=n` (the active top).
+    n: usize,
     nn: Vec<f64>,
     /// `f[e][m] = m^{e} n_m`.
     f: Vec<Vec<f64>>,
@@ -336,6 +348,8 @@ impl Discrete {
             work: Mutex::new(Work::default()),
             fallbacks: AtomicU64::new(0),
             tolerance: None,
+            active: AtomicUsize::new(n),
+            active_growth: None,
         }
     }
 
@@ -396,11 +410,15 @@ impl Discrete {
     /// Right-hand side on the state layout of [`crate::Sectional`]
     /// (`u[2(m−1)] = n_m`, odd slots zero, then sink number and mass).
     pub(crate) fn rhs(&self, u: &[f64], du: &mut [f64]) {
-        let n = self.n;
-        assert_eq!(u.len(), 2 * (n + 1));
-        assert_eq!(du.len(), 2 * (n + 1));
+        let full = self.n;
+        assert_eq!(u.len(), 2 * (full + 1));
+        assert_eq!(du.len(), 2 * (full + 1));
+        // masses above the active top are left out (their counts are zero
+        // to the solver's accuracy; see `advance_active`)
+        let n = self.active();
         let mut guard = self.work.lock().unwrap_or_else(|e| e.into_inner());
         let w = &mut *guard;
+        w.n = n;
         w.nn.resize(n + 1, 0.0);
         w.nn[0] = 0.0;
         for m in 1..=n {
@@ -429,17 +447,65 @@ impl Discrete {
             du[2 * (m - 1)] = w.gain[m] - w.nn[m] * w.loss[m];
             du[2 * (m - 1) + 1] = 0.0;
         }
+        du[2 * n..2 * full].fill(0.0);
         let (sink_n, sink_m) = match (&self.form, self.fft) {
             (Some(form), true) => self.sink_suffix(form, w),
             _ => self.sink_direct(&w.nn),
         };
-        du[2 * n] = sink_n;
-        du[2 * n + 1] = sink_m;
+        du[2 * full] = sink_n;
+        du[2 * full + 1] = sink_m;
+    }
+
+    /// The active top: masses `1..=active()` are integrated, the rest held
+    /// at zero (`n` unless [`Discrete::set_active_range`] was called).
+    pub(crate) fn active(&self) -> usize {
+        self.active.load(Ordering::Relaxed)
+    }
+
+    /// Starts the active range at the smallest power of two, at least
+    /// [`ACTIVE_MIN`], holding twice the heaviest occupied mass of `u`
+    /// (at most n): the masses above are integrated only once products
+    /// reach them ([`Discrete::advance_active`]). For the explicit
+    /// methods only: the Jacobian is always that of the whole grid.
+    pub(crate) fn set_active_range(&mut self, u: &[f64], atol: f64) {
+        let top = (1..=self.n)
+            .rev()
+            .find(|&m| u[2 * (m - 1)] != 0.0)
+            .unwrap_or(1);
+        let start = (2 * top).next_power_of_two().max(ACTIVE_MIN).min(self.n);
+        self.active.store(start, Ordering::Relaxed);
+        self.active_growth = Some((FFT_TOLERANCE_FRACTION * atol, u[2 * self.n]));
+    }
+
+    /// After an accepted step to `u`: doubles the active range (up to n)
+    /// when the number in its top half (where every product that leaves
+    /// has a partner) or the number that left it since it last grew exceeds
+    /// [`FFT_TOLERANCE_FRACTION`] × atol. Until the range covers every
+    /// mass, the sink holds what the masses above it would have held (at
+    /// most that number per doubling); the right-hand side changes when
+    /// this returns true.
+    pub(crate) fn advance_active(&mut self, u: &[f64]) -> bool {
+        let n = self.n;
+        let active = self.active();
+        // every product that leaves has a partner in the top half
+        let top_half = || {
+            (active / 2 + 1..=active)
+                .map(|m| u[2 * (m - 1)].abs())
+                .sum::<f64>()
+        };
+        match self.active_growth {
+            Some((limit, at)) if active < n && (u[2 * n] - at > limit || top_half() > limit) => {
+                self.active.store((2 * active).min(n), Ordering::Relaxed);
+                self.active_growth = Some((limit, u[2 * n]));
+                true
+            }
+            _ => false,
+        }
     }
 
     /// Number and mass rates into the sink, pair by pair: `i ≤ j`, `i + j > n`.
     fn sink_direct(&self, nn: &[f64]) -> (f64, f64) {
-        let n = self.n;
+        let n = nn.len() - 1;
         let (mut sn, mut sm) = (0.0, 0.0);
         for i in 1..=n {
             for j in i.max(n + 1 - i)..=n {
@@ -458,7 +524,7 @@ impl Discrete {
     /// collisions less the births) so that it is exactly zero when nothing
     /// can leave and never carries the others' rounding.
     fn sink_suffix(&self, form: &Form, w: &mut Work) -> (f64, f64) {
-        let n = self.n;
+        let n = w.n;
         let ne = form.pow.len();
         // suffix sums s1[e][m], s2[e][m], m = 1..=n+1 (buffers kept in `w`)
         let (mut s1, mut s2) = (std::mem::take(&mut w.suf1), std::mem::take(&mut w.suf2));
@@ -498,7 +564,7 @@ impl Discrete {
 
     /// `f[e][m] = m^e n_m` and its reverse `r[e][t] = f[e][n − t]`.
     fn fill_weighted(&self, form: &Form, w: &mut Work) {
-        let n = self.n;
+        let n = w.n;
         let ne = form.pow.len();
         w.f.resize_with(ne, Vec::new);
         w.r.resize_with(ne, Vec::new);
@@ -516,9 +582,9 @@ impl Discrete {
     }
 
     fn loss_direct(&self, w: &mut Work) {
-        for k in 1..=self.n {
+        for k in 1..=w.n {
             let mut s = 0.0;
-            for j in 1..=self.n {
+            for j in 1..=w.n {
                 s += self.k(k, j) * w.nn[j];
             }
             w.loss[k] = s;
@@ -528,7 +594,7 @@ impl Discrete {
     /// `L_k` from prefix sums `A_e(k) = Σ_{j<k} j^e n_j` and suffix sums
     /// `B_e(k) = Σ_{j>k} j^e n_j`, each accumulated in its own direction.
     fn loss_prefix(&self, form: &Form, w: &mut Work) {
-        let n = self.n;
+        let n = w.n;
         let ne = form.pow.len();
         let mut acc = vec![0.0; ne];
         for k in 1..=n {
@@ -564,7 +630,7 @@ impl Discrete {
         if hi <= i0 {
             return 0.0;
         }
-        let n = self.n;
+        let n = w.n;
         // j = k − i ⇒ r index n − k + i
         let (a, b) = (i0, hi);
         let mut s = 0.0;
@@ -584,7 +650,7 @@ impl Discrete {
     }
 
     fn gain_direct_form(&self, form: &Form, w: &mut Work) {
-        for k in 2..=self.n {
+        for k in 2..=w.n {
             let g = self.antidiagonal(form, w, k, 1, k) + self.diagonal_gain(w, k);
             w.gain[k] = g;
         }
@@ -603,7 +669,7 @@ impl Discrete {
     }
 
     fn gain_fft(&self, form: &Form, w: &mut Work) {
-        let n = self.n;
+        let n = w.n;
         w.err.clear();
         w.err.resize(n + 1, 0.0);
         w.err_rms.clear();
@@ -688,7 +754,7 @@ impl Discrete {
         hi: usize,
         sel: Option<(&Selection, u32)>,
     ) {
-        let n = self.n;
+        let n = w.n;
         if hi <= lo + 1 || 2 * lo + 1 > n {
             return;
         }
@@ -731,7 +797,7 @@ impl Discrete {
         j1: usize,
         sel: Option<(&Selection, u32)>,
     ) {
-        let n = self.n;
+        let n = w.n;
         if i0 + j0 > n {
             return;
         }
@@ -929,7 +995,10 @@ impl Discrete {
             .form
             .as_ref()
             .expect("the fft sums need a separable form");
-        let mut w = Work::default();
+        let mut w = Work {
+            n,
+            ..Work::default()
+        };
         w.nn.resize(n + 1, 0.0);
         for m in 1..=n {
             w.nn[m] = u[2 * (m - 1)];

@@ -282,6 +282,9 @@ pub fn solve(
     let by_time = matches!(outputs, Outputs::Times(_));
     let mut next = 0usize;
 
+    if options.method == Method::Dopri54 {
+        sys.start_active_range(&u0, options.atol);
+    }
     let mass0 = sys.moments012(&u0)[1];
     let mut y = u0;
     let mut t = 0.0f64;
@@ -372,6 +375,10 @@ pub fn solve(
         std::mem::swap(&mut y, &mut y1);
         std::mem::swap(&mut f0, &mut f1);
         stepper.new_point();
+        if sys.advance_active(&y) {
+            sys.rhs(&y, &mut f0);
+            stats.rhs_evals += 1;
+        }
 
         check_state(&sys, &y, t, mass0, options, &mut max_drift)?;
         let s_now = s1;

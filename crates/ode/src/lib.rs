@@ -31,7 +31,7 @@ pub mod tableau;
 
 pub use controller::{PiController, error_norm};
 pub use discrete::{
-    DIRECT_BLOCK, FFT_ESTIMATE_MARGIN, FFT_NUMBER_FLOOR, FFT_RELATIVE_BOUND,
+    ACTIVE_MIN, DIRECT_BLOCK, FFT_ESTIMATE_MARGIN, FFT_NUMBER_FLOOR, FFT_RELATIVE_BOUND,
     FFT_TOLERANCE_FRACTION, FftDiagnostic, MAX_SPLIT, SumMethod,
 };
 pub use driver::{

@@ -228,6 +228,37 @@ impl Sectional {
         self
     }
 
+    /// With the fft sums: integrates only the masses up to an active top
+    /// that starts at twice the heaviest occupied mass of `u` (at least
+    /// [`crate::discrete::ACTIVE_MIN`]) and doubles whenever the number in
+    /// its top half or the number that left it exceeds
+    /// [`crate::discrete::FFT_TOLERANCE_FRACTION`] × `atol`
+    /// ([`Sectional::advance_active`]). The empty heavy masses'
+    /// loss rates, the largest of the grid, then do not limit an explicit
+    /// method's step before products reach them. The Jacobian stays that
+    /// of the whole grid: for the explicit methods only. No effect on the
+    /// other sums.
+    pub fn start_active_range(&mut self, u: &[f64], atol: f64) {
+        if let Some(d) = &mut self.discrete
+            && d.uses_fft()
+        {
+            d.set_active_range(u, atol);
+        }
+    }
+
+    /// After an accepted step to `u`: grows the active range if products
+    /// left it; true when it grew (the right-hand side is then a new
+    /// function and `f(u)` must be evaluated again).
+    pub fn advance_active(&mut self, u: &[f64]) -> bool {
+        self.discrete.as_mut().is_some_and(|d| d.advance_active(u))
+    }
+
+    /// Masses the fully discrete sums integrate now (`n_bins` without an
+    /// active range; 0 for the tables).
+    pub fn active_masses(&self) -> usize {
+        self.discrete.as_ref().map_or(0, |d| d.active())
+    }
+
     /// The sums in use: `Tables`, `Direct` or `Fft`.
     pub fn sums(&self) -> SumMethod {
         match &self.discrete {

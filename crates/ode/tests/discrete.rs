@@ -9,8 +9,8 @@ mod common;
 use common::*;
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
 use smolsed_ode::{
-    FFT_ESTIMATE_MARGIN, FFT_NUMBER_FLOOR, FFT_RELATIVE_BOUND, FFT_TOLERANCE_FRACTION, Init,
-    Method, OdeError, Outputs, Scheme, Sectional, Solution, SolverOptions, SumMethod,
+    ACTIVE_MIN, FFT_ESTIMATE_MARGIN, FFT_NUMBER_FLOOR, FFT_RELATIVE_BOUND, FFT_TOLERANCE_FRACTION,
+    Init, Method, OdeError, Outputs, Scheme, Sectional, Solution, SolverOptions, SumMethod,
     solve_from_init,
 };
 use std::sync::Arc;
@@ -221,7 +221,8 @@ fn fft_sums_match_the_exact_solutions_through_the_far_tail() {
 }
 
 /// diffsed α = 0.55 from rods on 256 masses to t = 4 (mass past the top
-/// well above rounding): the fft run against the direct run bin by bin at 1e-6
+/// well above rounding): the fft run (its active range growing from 64
+/// masses) against the direct run bin by bin at 1e-6
 /// for every n_k > 1e-30, and the direct run against the pair tables (the
 /// Galerkin tables, built from `rate` by quadrature) on the same grid.
 #[test]
@@ -260,6 +261,20 @@ fn fft_run_matches_the_direct_run_and_the_tables() {
             assert!(worst <= 1e-6, "{what} t = {}: {worst:.3e}", sa.t);
         }
     };
+    // the fft run integrated masses 1..64 first, then 128, then all 256
+    // (products reached them); the direct run every mass throughout
+    let mut sys = runs[0].system.clone();
+    let rods = runs[1].snapshots[0]
+        .state
+        .iter()
+        .map(|_| 0.0)
+        .collect::<Vec<f64>>();
+    let mut u0 = rods;
+    (u0[0], u0[2]) = (0.5, 0.5);
+    sys.start_active_range(&u0, 1e-32);
+    assert_eq!(sys.active_masses(), ACTIVE_MIN);
+    assert_eq!(runs[0].system.active_masses(), 256);
+    assert_eq!(runs[1].system.active_masses(), 256);
     compare(&runs[0], &runs[1], "fft against direct");
     compare(&runs[1], &runs[2], "direct against tables");
     let lost = runs[0].system.lost(&runs[0].snapshots[2].state).1;
