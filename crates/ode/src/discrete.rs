@@ -225,6 +225,19 @@ pub(crate) struct Discrete {
 /// The smallest active range of the fft sums (masses).
 pub const ACTIVE_MIN: usize = 64;
 
+/// The active range doubles when the number that left it since it last
+/// grew exceeds this fraction of atol (dimensionless): what it leaves out
+/// is a thousandth of what the solver's error control ignores in a single
+/// bin. The sink holds that number and counts it as past the top. The
+/// range's top bins are then less accurate than the others: measured
+/// against the direct sums (`tests/discrete.rs`, 256 masses from rods, atol
+/// 1e-32), bins of 1e-30 near the top differed by up to 3e-7 relative; at
+/// atol 1e-35, by rounding. A thousand times smaller fraction gave no
+/// speed-up on 16 384 masses (the range grew to the whole grid at once),
+/// and a leading test (the number in the range's top half) is useless:
+/// below atol that half holds the solver's noise.
+pub const ACTIVE_FRACTION: f64 = 1e-3;
+
 impl Clone for Discrete {
     fn clone(&self) -> Self {
         Discrete {
@@ -474,13 +487,12 @@ impl Discrete {
             .unwrap_or(1);
         let start = (2 * top).next_power_of_two().max(ACTIVE_MIN).min(self.n);
         self.active.store(start, Ordering::Relaxed);
-        self.active_growth = Some((FFT_TOLERANCE_FRACTION * atol, u[2 * self.n]));
+        self.active_growth = Some((ACTIVE_FRACTION * atol, u[2 * self.n]));
     }
 
     /// After an accepted step to `u`: doubles the active range (up to n)
-    /// when the number in its top half (where every product that leaves
-    /// has a partner) or the number that left it since it last grew exceeds
-    /// [`FFT_TOLERANCE_FRACTION`] × atol. Until the range covers every
+    /// when the number that left it since it last grew exceeds
+    /// [`ACTIVE_FRACTION`] × atol. Until the range covers every
     /// mass, the sink holds what the masses above it would have held (at
     /// most that number per doubling); the right-hand side changes when
     /// this returns true.

@@ -31,8 +31,8 @@ pub mod tableau;
 
 pub use controller::{PiController, error_norm};
 pub use discrete::{
-    ACTIVE_MIN, DIRECT_BLOCK, FFT_ESTIMATE_MARGIN, FFT_NUMBER_FLOOR, FFT_RELATIVE_BOUND,
-    FFT_TOLERANCE_FRACTION, FftDiagnostic, MAX_SPLIT, SumMethod,
+    ACTIVE_FRACTION, ACTIVE_MIN, DIRECT_BLOCK, FFT_ESTIMATE_MARGIN, FFT_NUMBER_FLOOR,
+    FFT_RELATIVE_BOUND, FFT_TOLERANCE_FRACTION, FftDiagnostic, MAX_SPLIT, SumMethod,
 };
 pub use driver::{
     MAX_DENSE_UNKNOWNS, Method, Snapshot, Solution, SolverOptions, StopReason, solve,

@@ -230,9 +230,8 @@ impl Sectional {
 
     /// With the fft sums: integrates only the masses up to an active top
     /// that starts at twice the heaviest occupied mass of `u` (at least
-    /// [`crate::discrete::ACTIVE_MIN`]) and doubles whenever the number in
-    /// its top half or the number that left it exceeds
-    /// [`crate::discrete::FFT_TOLERANCE_FRACTION`] × `atol`
+    /// [`crate::discrete::ACTIVE_MIN`]) and doubles whenever the number
+    /// that left it exceeds [`crate::discrete::ACTIVE_FRACTION`] × `atol`
     /// ([`Sectional::advance_active`]). The empty heavy masses'
     /// loss rates, the largest of the grid, then do not limit an explicit
     /// method's step before products reach them. The Jacobian stays that

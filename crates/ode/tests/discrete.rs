@@ -221,8 +221,8 @@ fn fft_sums_match_the_exact_solutions_through_the_far_tail() {
 }
 
 /// diffsed α = 0.55 from rods on 256 masses to t = 4 (mass past the top
-/// well above rounding): the fft run (its active range growing from 64
-/// masses) against the direct run bin by bin at 1e-6
+/// well above rounding) at atol 1e-35: the fft run (its active range
+/// growing from 64 masses) against the direct run bin by bin at 1e-6
 /// for every n_k > 1e-30, and the direct run against the pair tables (the
 /// Galerkin tables, built from `rate` by quadrature) on the same grid.
 #[test]
@@ -240,7 +240,7 @@ fn fft_run_matches_the_direct_run_and_the_tables() {
                 sums,
                 Method::Dopri54,
                 1e-9,
-                1e-32,
+                1e-35,
             )
         })
         .collect();
@@ -271,7 +271,7 @@ fn fft_run_matches_the_direct_run_and_the_tables() {
         .collect::<Vec<f64>>();
     let mut u0 = rods;
     (u0[0], u0[2]) = (0.5, 0.5);
-    sys.start_active_range(&u0, 1e-32);
+    sys.start_active_range(&u0, 1e-35);
     assert_eq!(sys.active_masses(), ACTIVE_MIN);
     assert_eq!(runs[0].system.active_masses(), 256);
     assert_eq!(runs[1].system.active_masses(), 256);
