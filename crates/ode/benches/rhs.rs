@@ -1,7 +1,8 @@
 //! Benchmarks: one right-hand side and one Jacobian as a function of the
 //! number of bins, the sum kernel to s = 10⁴, the default paper run, one
 //! fully discrete right-hand side (direct and fft sums) for N = 512 …
-//! 65 536 masses, and the fully discrete 2048-mass run of issue 14.
+//! 65 536 masses, one hybrid right-hand side at 10 … 160 bins per decade,
+//! and the fully discrete 2048- and 16 384-mass runs of issue 14.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
@@ -52,6 +53,43 @@ fn rhs_and_jacobian(c: &mut Criterion) {
         group.throughput(Throughput::Elements(sys.n_pairs() as u64));
         group.bench_with_input(BenchmarkId::from_parameter(sys.n_bins()), &n, |b, _| {
             b.iter(|| sys.jacobian(black_box(&u), &mut jac))
+        });
+    }
+    group.finish();
+}
+
+/// One right-hand side of the hybrid grid (K = 16, B bins per decade to
+/// mass 10⁶, diffsed α = 0.55) at B = 10 … 160; throughput in cell pairs.
+/// The flops per call ([`Sectional::table_flops`]) are printed, for ns per
+/// flop.
+fn hybrid_rhs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("hybrid_rhs");
+    for bpd in [10u64, 20, 40, 80, 160] {
+        let spec = GridSpec {
+            exact_below: 16,
+            bins_per_decade: bpd,
+            max_mass: None,
+        };
+        let grid = MassGrid::new(spec, 1e6).unwrap();
+        let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+        let sys = Sectional::new(grid, kernel, Scheme::Galerkin);
+        let mut u = vec![0.0; sys.dim()];
+        for b in 0..sys.n_bins() {
+            u[2 * b] = (-(b as f64) / (3 * bpd) as f64).exp();
+            if !sys.is_point(b) {
+                u[2 * b + 1] = -0.1 * u[2 * b];
+            }
+        }
+        eprintln!(
+            "hybrid_rhs B = {bpd}: {} bins, {} cell pairs, {} flops a right-hand side",
+            sys.n_bins(),
+            sys.n_pairs(),
+            sys.table_flops()
+        );
+        let mut du = vec![0.0; sys.dim()];
+        group.throughput(Throughput::Elements(sys.n_pairs() as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(bpd), &bpd, |b, _| {
+            b.iter(|| sys.rhs(black_box(&u), &mut du))
         });
     }
     group.finish();
@@ -126,6 +164,36 @@ fn discrete_runs(c: &mut Criterion) {
             .rhs_evals
         })
     });
+    // the issue's large run: 16 384 masses from rods to s = 1000 at the
+    // default tolerances (the active range grows with the distribution);
+    // about a minute a run, ten samples: only with SMOLSED_BENCH_LARGE set
+    if std::env::var_os("SMOLSED_BENCH_LARGE").is_none() {
+        group.finish();
+        return;
+    }
+    group.bench_function("diffsed_16384_to_s1000", |b| {
+        b.iter(|| {
+            let spec = GridSpec {
+                exact_below: 16384,
+                bins_per_decade: 20,
+                max_mass: Some(16384.0),
+            };
+            let kern: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+            solve_from_init(
+                spec,
+                kern,
+                Scheme::Galerkin,
+                Init::Rods,
+                1.0,
+                &Outputs::SValues(vec![20.0, 50.0, 150.0, 400.0, 1000.0]),
+                &SolverOptions::defaults(1.0),
+                |_, _| {},
+            )
+            .unwrap()
+            .stats
+            .rhs_evals
+        })
+    });
     group.finish();
 }
 
@@ -172,6 +240,7 @@ fn whole_runs(c: &mut Criterion) {
 criterion_group!(
     benches,
     rhs_and_jacobian,
+    hybrid_rhs,
     whole_runs,
     discrete_rhs,
     discrete_runs

@@ -446,6 +446,17 @@ impl Sectional {
         self.pairs.len()
     }
 
+    /// Floating-point operations of one right-hand side with the pair
+    /// tables, counted from the loop in [`Sectional::rhs`]: per cell pair
+    /// 4 products of the moments, 3 four-term dot products with their
+    /// updates (the collision rate twice, the two first-moment losses:
+    /// 7 + 2, 8, 8) and 16 per birth (two dot products and their
+    /// updates): `29 P + 16 B` (0 with the fully discrete sums, whose
+    /// FFTs have no fixed count).
+    pub fn table_flops(&self) -> usize {
+        29 * self.pairs.len() + 16 * self.births.len()
+    }
+
     /// Pairs of integer masses `i ≤ j` with `i + j ≤ N` a fully discrete
     /// right-hand side couples (the gains' pairs; 0 with the tables).
     pub fn mass_pairs(&self) -> usize {
