@@ -10,8 +10,9 @@
 //! Products heavier than N go to the sink: its number and mass rates are
 //! the sums over the pairs with `i + j > N` (zero when nothing can leave).
 //! Number and mass are conserved to rounding with the direct sums, and to
-//! the gains' accuracy (below [`FFT_RELATIVE_BOUND`] of each) with the fft
-//! sums.
+//! the gains' accuracy with the fft sums (below [`FFT_RELATIVE_BOUND`] of
+//! each and a floor, or in a run [`FFT_TOLERANCE_FRACTION`] of the
+//! tolerances; the mass drift is checked by the driver every step).
 //!
 //! Two ways to evaluate the sums ([`SumMethod`]):
 //!
@@ -39,8 +40,9 @@
 //! 2. every square adds to each of its outputs an estimate of its FFT
 //!    rounding, [`FFT_ESTIMATE_MARGIN`] × `ε √log₂L Σ_r |c_r| ‖x_r‖₂‖y_r‖₂`
 //!    (the rms size of a length-L FFT convolution's rounding, untilted), and
-//!    every g_k whose summed estimate exceeds [`FFT_RELATIVE_BOUND`] × |g_k|
-//!    is summed again from scratch: pass `s = 1 … MAX_SPLIT` splits every
+//!    every g_k whose summed estimate exceeds the accuracy it is kept to
+//!    ([`FFT_RELATIVE_BOUND`] × |g_k| plus a floor, or in a run
+//!    [`FFT_TOLERANCE_FRACTION`] of the tolerances) is summed again from scratch: pass `s = 1 … MAX_SPLIT` splits every
 //!    square `s` more times (each side into 2^s parts, each part with its
 //!    own tilt, so a front whose logarithm curves over a square is flat
 //!    enough over its parts) and adds only the failing outputs; the bins
@@ -133,8 +135,8 @@ pub const FFT_NUMBER_FLOOR: f64 = 1e-40;
 
 /// In a run, the gains are kept to this fraction of what the step
 /// controller accepts: an FFT gain is kept when its rounding estimate is
-/// within `FFT_TOLERANCE_FRACTION · (rtol |g_k| + atol L_k)` (and within the
-/// tighter of that and the bounds above). A gain error `δ ≤ f·atol·L_k`
+/// within `FFT_TOLERANCE_FRACTION · (rtol |g_k| + atol L_k)`, each term no
+/// tighter than the bounds without tolerances above. A gain error `δ ≤ f·atol·L_k`
 /// moves `n_k` by at most about `f·atol` however long it acts (the loss
 /// relaxes it on the time `1/L_k`), so the sums' error stays a thousandth
 /// of the local error the solver allows in every bin; bins below `atol`
@@ -232,10 +234,9 @@ pub const ACTIVE_MIN: usize = 64;
 /// range's top bins are then less accurate than the others: measured
 /// against the direct sums (`tests/discrete.rs`, 256 masses from rods, atol
 /// 1e-32), bins of 1e-30 near the top differed by up to 3e-7 relative; at
-/// atol 1e-35, by rounding. A thousand times smaller fraction gave no
-/// speed-up on 16 384 masses (the range grew to the whole grid at once),
-/// and a leading test (the number in the range's top half) is useless:
-/// below atol that half holds the solver's noise.
+/// atol 1e-35 by 1.6e-10. A leading test (the number in the range's top
+/// half) grew the range to the whole grid at once on 16 384 masses: below
+/// atol that half holds the solver's noise.
 pub const ACTIVE_FRACTION: f64 = 1e-3;
 
 impl Clone for Discrete {
@@ -493,20 +494,15 @@ impl Discrete {
     /// After an accepted step to `u`: doubles the active range (up to n)
     /// when the number that left it since it last grew exceeds
     /// [`ACTIVE_FRACTION`] × atol. Until the range covers every
-    /// mass, the sink holds what the masses above it would have held (at
-    /// most that number per doubling); the right-hand side changes when
-    /// this returns true.
+    /// mass, the sink holds what the masses above it would have held (about
+    /// that number per doubling: the test runs after each accepted step,
+    /// and one step may send more); the right-hand side changes when this
+    /// returns true.
     pub(crate) fn advance_active(&mut self, u: &[f64]) -> bool {
         let n = self.n;
         let active = self.active();
-        // every product that leaves has a partner in the top half
-        let top_half = || {
-            (active / 2 + 1..=active)
-                .map(|m| u[2 * (m - 1)].abs())
-                .sum::<f64>()
-        };
         match self.active_growth {
-            Some((limit, at)) if active < n && (u[2 * n] - at > limit || top_half() > limit) => {
+            Some((limit, at)) if active < n && u[2 * n] - at > limit => {
                 self.active.store((2 * active).min(n), Ordering::Relaxed);
                 self.active_growth = Some((limit, u[2 * n]));
                 true

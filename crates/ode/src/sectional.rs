@@ -268,8 +268,8 @@ impl Sectional {
     }
 
     /// Gains the fft sums recomputed directly because the FFT's rounding
-    /// estimate exceeded [`crate::discrete::FFT_RELATIVE_BOUND`] of the gain
-    /// (summed over every right-hand side so far).
+    /// estimate exceeded the accuracy they are kept to (summed over every
+    /// right-hand side so far).
     pub fn direct_fallback_bins(&self) -> u64 {
         self.discrete.as_ref().map_or(0, |d| d.fallbacks())
     }

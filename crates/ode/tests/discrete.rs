@@ -261,8 +261,8 @@ fn fft_run_matches_the_direct_run_and_the_tables() {
             assert!(worst <= 1e-6, "{what} t = {}: {worst:.3e}", sa.t);
         }
     };
-    // the fft run integrated masses 1..64 first, then 128, then all 256
-    // (products reached them); the direct run every mass throughout
+    // the fft run started with masses 1..64 and ended with all 256
+    // (products reached them); the direct run had every mass throughout
     let mut sys = runs[0].system.clone();
     let rods = runs[1].snapshots[0]
         .state
