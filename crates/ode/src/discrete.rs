@@ -492,6 +492,13 @@ impl Discrete {
         self.active_growth = Some((ACTIVE_FRACTION * atol, u[2 * self.n]));
     }
 
+    /// Ends the active range: every mass is integrated again (the
+    /// equations a finished run hands back are those of the whole grid).
+    pub(crate) fn end_active_range(&mut self) {
+        self.active.store(self.n, Ordering::Relaxed);
+        self.active_growth = None;
+    }
+
     /// After an accepted step to `u`: doubles the active range (up to n)
     /// when the number that left it since it last grew exceeds
     /// [`ACTIVE_FRACTION`] × atol. Until the range covers every

@@ -432,6 +432,7 @@ pub fn solve(
     }
     stats.wall_seconds = start.elapsed().as_secs_f64();
     stats.direct_fallback_bins = sys.direct_fallback_bins();
+    sys.end_active_range();
     Ok(Solution {
         snapshots,
         system: sys,

@@ -252,6 +252,14 @@ impl Sectional {
         self.discrete.as_mut().is_some_and(|d| d.advance_active(u))
     }
 
+    /// Ends the active range: the right-hand side is again that of every
+    /// mass (the driver calls it when a run ends).
+    pub fn end_active_range(&mut self) {
+        if let Some(d) = &mut self.discrete {
+            d.end_active_range();
+        }
+    }
+
     /// Masses the fully discrete sums integrate now (`n_bins` without an
     /// active range; 0 for the tables).
     pub fn active_masses(&self) -> usize {

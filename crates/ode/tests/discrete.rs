@@ -190,6 +190,8 @@ fn fft_sums_match_the_exact_solutions_through_the_far_tail() {
             1e-45,
         );
         assert_eq!(sol.system.sums(), SumMethod::Fft);
+        // the equations handed back are those of every mass
+        assert_eq!(sol.system.active_masses(), n);
         assert!(
             sol.max_mass_drift <= 1e-12,
             "{exact:?} drift {}",
@@ -273,6 +275,8 @@ fn fft_run_matches_the_direct_run_and_the_tables() {
     (u0[0], u0[2]) = (0.5, 0.5);
     sys.start_active_range(&u0, 1e-35);
     assert_eq!(sys.active_masses(), ACTIVE_MIN);
+    sys.end_active_range();
+    assert_eq!(sys.active_masses(), 256);
     assert_eq!(runs[0].system.active_masses(), 256);
     assert_eq!(runs[1].system.active_masses(), 256);
     compare(&runs[0], &runs[1], "fft against direct");
