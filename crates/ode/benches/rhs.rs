@@ -134,66 +134,49 @@ fn discrete_rhs(c: &mut Criterion) {
     group.finish();
 }
 
-/// The fully discrete run: diffsed α = 0.55, rods, 2048 masses to
-/// t = 5 at rtol 1e-8 (dopri54, fft sums).
+/// A fully discrete run: diffsed α = 0.55 from rods on masses 1..=n
+/// (dopri54, fft sums); returns the right-hand sides it took.
+fn discrete_run(n: u64, outputs: &Outputs, opt: &SolverOptions) -> usize {
+    let spec = GridSpec {
+        exact_below: n,
+        bins_per_decade: 20,
+        max_mass: Some(n as f64),
+    };
+    let kern: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+    solve_from_init(
+        spec,
+        kern,
+        Scheme::Galerkin,
+        Init::Rods,
+        1.0,
+        outputs,
+        opt,
+        |_, _| {},
+    )
+    .unwrap()
+    .stats
+    .rhs_evals
+}
+
+/// The fully discrete runs: 2048 masses to t = 5 at rtol 1e-8, and
+/// (with SMOLSED_BENCH_LARGE set: about a minute a run, ten samples)
+/// 16 384 masses to s = 1000 at the default tolerances.
 fn discrete_runs(c: &mut Criterion) {
     let mut group = c.benchmark_group("discrete_runs");
     group.sample_size(10);
+    let mut opt = SolverOptions::defaults(1.0);
+    opt.rtol = 1e-8;
+    let times = Outputs::Times(vec![1.0, 2.0, 3.0, 4.0, 5.0]);
     group.bench_function("diffsed_2048_to_t5_rtol1e-8", |b| {
-        b.iter(|| {
-            let spec = GridSpec {
-                exact_below: 2048,
-                bins_per_decade: 20,
-                max_mass: Some(2048.0),
-            };
-            let kern: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
-            let mut opt = SolverOptions::defaults(1.0);
-            opt.rtol = 1e-8;
-            solve_from_init(
-                spec,
-                kern,
-                Scheme::Galerkin,
-                Init::Rods,
-                1.0,
-                &Outputs::Times(vec![1.0, 2.0, 3.0, 4.0, 5.0]),
-                &opt,
-                |_, _| {},
-            )
-            .unwrap()
-            .stats
-            .rhs_evals
-        })
+        b.iter(|| discrete_run(2048, &times, &opt))
     });
-    // the large run: 16 384 masses from rods to s = 1000 at the
-    // default tolerances (the active range grows with the distribution);
-    // about a minute a run, ten samples: only with SMOLSED_BENCH_LARGE set
-    if std::env::var_os("SMOLSED_BENCH_LARGE").is_none() {
-        group.finish();
-        return;
+    if std::env::var_os("SMOLSED_BENCH_LARGE").is_some() {
+        let paper = Outputs::SValues(vec![20.0, 50.0, 150.0, 400.0, 1000.0]);
+        let defaults = SolverOptions::defaults(1.0);
+        group.bench_function("diffsed_16384_to_s1000", |b| {
+            b.iter(|| discrete_run(16384, &paper, &defaults))
+        });
     }
-    group.bench_function("diffsed_16384_to_s1000", |b| {
-        b.iter(|| {
-            let spec = GridSpec {
-                exact_below: 16384,
-                bins_per_decade: 20,
-                max_mass: Some(16384.0),
-            };
-            let kern: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
-            solve_from_init(
-                spec,
-                kern,
-                Scheme::Galerkin,
-                Init::Rods,
-                1.0,
-                &Outputs::SValues(vec![20.0, 50.0, 150.0, 400.0, 1000.0]),
-                &SolverOptions::defaults(1.0),
-                |_, _| {},
-            )
-            .unwrap()
-            .stats
-            .rhs_evals
-        })
-    });
     group.finish();
 }
 

@@ -69,7 +69,7 @@ use realfft::RealFftPlanner;
 use realfft::num_complex::Complex;
 use smolsed_kernel::{Kernel, SeparableForm};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// How the sums of the fully discrete equations are evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -218,7 +218,7 @@ pub(crate) struct Discrete {
     /// [`FFT_TOLERANCE_FRACTION`] of them.
     tolerance: Option<(f64, f64)>,
     /// Masses `1..=active` are integrated (see `advance_active`).
-    active: AtomicUsize,
+    active: usize,
     /// With an active range: the sink number it may lose per doubling and
     /// the sink's number when it last grew.
     active_growth: Option<(f64, f64)>,
@@ -251,7 +251,7 @@ impl Clone for Discrete {
             work: Mutex::new(Work::default()),
             fallbacks: AtomicU64::new(self.fallbacks.load(Ordering::Relaxed)),
             tolerance: self.tolerance,
-            active: AtomicUsize::new(self.active()),
+            active: self.active,
             active_growth: self.active_growth,
         }
     }
@@ -363,7 +363,7 @@ impl Discrete {
             work: Mutex::new(Work::default()),
             fallbacks: AtomicU64::new(0),
             tolerance: None,
-            active: AtomicUsize::new(n),
+            active: n,
             active_growth: None,
         }
     }
@@ -474,7 +474,7 @@ impl Discrete {
     /// The active top: masses `1..=active()` are integrated, the rest held
     /// at zero (`n` unless [`Discrete::set_active_range`] was called).
     pub(crate) fn active(&self) -> usize {
-        self.active.load(Ordering::Relaxed)
+        self.active
     }
 
     /// Starts the active range at the smallest power of two, at least
@@ -488,14 +488,14 @@ impl Discrete {
             .find(|&m| u[2 * (m - 1)] != 0.0)
             .unwrap_or(1);
         let start = (2 * top).next_power_of_two().max(ACTIVE_MIN).min(self.n);
-        self.active.store(start, Ordering::Relaxed);
+        self.active = start;
         self.active_growth = Some((ACTIVE_FRACTION * atol, u[2 * self.n]));
     }
 
     /// Ends the active range: every mass is integrated again (the
     /// equations a finished run hands back are those of the whole grid).
     pub(crate) fn end_active_range(&mut self) {
-        self.active.store(self.n, Ordering::Relaxed);
+        self.active = self.n;
         self.active_growth = None;
     }
 
@@ -511,7 +511,7 @@ impl Discrete {
         let active = self.active();
         match self.active_growth {
             Some((limit, at)) if active < n && u[2 * n] - at > limit => {
-                self.active.store((2 * active).min(n), Ordering::Relaxed);
+                self.active = (2 * active).min(n);
                 self.active_growth = Some((limit, u[2 * n]));
                 true
             }
