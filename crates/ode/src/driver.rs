@@ -202,6 +202,10 @@ impl Stepper {
     }
 }
 
+/// Accepted steps after which an s that has not risen past its peak on a
+/// capped grid ends a run aimed at an s-value ([`OdeError::SPeaked`]).
+pub const STALL_STEPS: usize = 1000;
+
 /// An uncapped grid never grows past this mass (kernel values would overflow).
 const MAX_GRID_TOP: f64 = 1e15;
 
@@ -300,6 +304,8 @@ pub fn solve(
     let mut max_drift = 0.0f64;
     // mass past the top when the grid last grew: growth answers new losses only
     let mut lost_at_growth = sys.lost(&y).1;
+    // the largest s so far, its time and step (a capped grid's s can peak)
+    let mut peak = (weight_average(&sys, &y), 0.0, 0usize);
 
     // initial s-values already reached (s0 itself) are recorded at t = 0
     while !by_time && next < targets.len() && weight_average(&sys, &y) >= targets[next] {
@@ -382,6 +388,17 @@ pub fn solve(
 
         check_state(&sys, &y, t, mass0, options, &mut max_drift)?;
         let s_now = s1;
+        if s_now > peak.0 {
+            peak = (s_now, t, stats.steps);
+        } else if !by_time && sys.grid().is_capped() && stats.steps - peak.2 >= STALL_STEPS {
+            return Err(OdeError::SPeaked {
+                target: targets[next],
+                peak: peak.0,
+                t_peak: peak.1,
+                s: s_now,
+                t,
+            });
+        }
         progress(t, s_now);
         if by_time {
             if hit_time {

@@ -45,6 +45,19 @@ pub enum OdeError {
         "the collision rate is zero for the initial distribution (s = {s0:.4}): s-value {target} can never be reached"
     )]
     NoEvolution { s0: f64, target: f64 },
+    /// On a capped grid s peaked below the next s-value and has fallen
+    /// since, for [`crate::STALL_STEPS`] accepted steps: the mass
+    /// that could raise it is leaving past the top.
+    #[error(
+        "s-value {target} cannot be reached on this capped grid: s peaked at {peak:.4e} (t = {t_peak:.4e}) and has fallen since, to {s:.4e} at t = {t:.4e}, as mass leaves past the top; raise --max-mass or lower the s-value"
+    )]
+    SPeaked {
+        target: f64,
+        peak: f64,
+        t_peak: f64,
+        s: f64,
+        t: f64,
+    },
     /// Invalid solver options.
     #[error("{0}")]
     InvalidOption(String),

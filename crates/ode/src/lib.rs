@@ -35,7 +35,7 @@ pub use discrete::{
     FFT_RELATIVE_BOUND, FFT_TOLERANCE_FRACTION, FftDiagnostic, MAX_SPLIT, SumMethod,
 };
 pub use driver::{
-    MAX_DENSE_UNKNOWNS, Method, Snapshot, Solution, SolverOptions, StopReason, solve,
+    MAX_DENSE_UNKNOWNS, Method, STALL_STEPS, Snapshot, Solution, SolverOptions, StopReason, solve,
     solve_from_init, weight_average,
 };
 pub use error::OdeError;

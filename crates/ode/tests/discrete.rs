@@ -448,3 +448,34 @@ fn fft_gains_keep_their_relative_accuracy_through_the_far_tail() {
         }
     }
 }
+
+/// An s-value a capped grid cannot reach: on 64 masses s peaks near 43.6
+/// and falls as mass leaves past the top; a run aimed at s = 60 ends with
+/// an error naming the peak instead of stepping on for ever.
+#[test]
+fn an_s_value_past_the_capped_peak_is_an_error() {
+    let mut opt = SolverOptions::defaults(1.0);
+    opt.sums = SumMethod::Fft;
+    let kern: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+    let err = solve_from_init(
+        discrete(64),
+        kern,
+        Scheme::Galerkin,
+        Init::Rods,
+        1.0,
+        &Outputs::SValues(vec![20.0, 60.0]),
+        &opt,
+        |_, _| {},
+    )
+    .unwrap_err();
+    match err {
+        OdeError::SPeaked {
+            target, peak, s, ..
+        } => {
+            assert_eq!(target, 60.0);
+            assert!(peak > 40.0 && peak < 60.0, "peak {peak}");
+            assert!(s < peak);
+        }
+        other => panic!("expected SPeaked, got {other}"),
+    }
+}
