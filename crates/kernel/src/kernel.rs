@@ -60,6 +60,15 @@ pub trait Kernel: Debug + Send + Sync {
     fn separable(&self) -> Option<SeparableForm> {
         None
     }
+
+    /// The degree λ of homogeneity, if the kernel has one:
+    /// `K(cx, cy) = c^λ K(x, y)` for every `c > 0` exactly. The hybrid
+    /// grid's tables then hold one cell pair per offset (the pairs of a
+    /// geometric grid are copies of each other scaled by `r^λ`); a kernel
+    /// without one (the default) keeps a table entry per pair.
+    fn homogeneity_degree(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// A kernel that records the points it is asked for and answers 1: the
@@ -311,6 +320,10 @@ impl Kernel for BuiltinKernel {
                 diff * s * s
             }
         }
+    }
+
+    fn homogeneity_degree(&self) -> Option<f64> {
+        Some(self.homogeneity())
     }
 
     fn separable(&self) -> Option<SeparableForm> {

@@ -65,32 +65,35 @@ fn rhs_and_jacobian(c: &mut Criterion) {
 fn hybrid_rhs(c: &mut Criterion) {
     let mut group = c.benchmark_group("hybrid_rhs");
     for bpd in [10u64, 20, 40, 80, 160] {
-        let spec = GridSpec {
-            exact_below: 16,
-            bins_per_decade: bpd,
-            max_mass: None,
-        };
-        let grid = MassGrid::new(spec, 1e6).unwrap();
-        let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
-        let sys = Sectional::new(grid, kernel, Scheme::Galerkin);
-        let mut u = vec![0.0; sys.dim()];
-        for b in 0..sys.n_bins() {
-            u[2 * b] = (-(b as f64) / (3 * bpd) as f64).exp();
-            if !sys.is_point(b) {
-                u[2 * b + 1] = -0.1 * u[2 * b];
+        for sums in [SumMethod::Scaled, SumMethod::Tables] {
+            let spec = GridSpec {
+                exact_below: 16,
+                bins_per_decade: bpd,
+                max_mass: None,
+            };
+            let grid = MassGrid::new(spec, 1e6).unwrap();
+            let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+            let sys = Sectional::with_sums(grid, kernel, Scheme::Galerkin, sums).unwrap();
+            let mut u = vec![0.0; sys.dim()];
+            for b in 0..sys.n_bins() {
+                u[2 * b] = (-(b as f64) / (3 * bpd) as f64).exp();
+                if !sys.is_point(b) {
+                    u[2 * b + 1] = -0.1 * u[2 * b];
+                }
             }
+            eprintln!(
+                "hybrid_rhs {} B = {bpd}: {} bins, {} cell pairs, {} flops a right-hand side",
+                sums.name(),
+                sys.n_bins(),
+                sys.n_pairs(),
+                sys.table_flops()
+            );
+            let mut du = vec![0.0; sys.dim()];
+            group.throughput(Throughput::Elements(sys.n_pairs() as u64));
+            group.bench_with_input(BenchmarkId::new(sums.name(), bpd), &bpd, |b, _| {
+                b.iter(|| sys.rhs(black_box(&u), &mut du))
+            });
         }
-        eprintln!(
-            "hybrid_rhs B = {bpd}: {} bins, {} cell pairs, {} flops a right-hand side",
-            sys.n_bins(),
-            sys.n_pairs(),
-            sys.table_flops()
-        );
-        let mut du = vec![0.0; sys.dim()];
-        group.throughput(Throughput::Elements(sys.n_pairs() as u64));
-        group.bench_with_input(BenchmarkId::from_parameter(bpd), &bpd, |b, _| {
-            b.iter(|| sys.rhs(black_box(&u), &mut du))
-        });
     }
     group.finish();
 }

@@ -76,7 +76,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 #[serde(rename_all = "lowercase")]
 pub enum SumMethod {
     /// `fft` on a fully discrete grid when the kernel has a separable form,
-    /// `tables` otherwise (hybrid grids, other kernels).
+    /// `scaled` on a hybrid grid when it is homogeneous (galerkin scheme),
+    /// `tables` otherwise.
     #[default]
     Auto,
     /// Every pair of masses, no tables (fully discrete grids only).
@@ -86,18 +87,24 @@ pub enum SumMethod {
     /// The Galerkin pair tables of [`crate::Sectional`] (every grid, at most
     /// [`smolsed_kernel::MAX_BINS`] bins).
     Tables,
+    /// The same Galerkin tables held once per cell offset and scaled along
+    /// the geometric grid by `r^λ` (kernels homogeneous of degree λ, grids
+    /// of whole geometric cells; see `scaled.rs`): O(bins) to build, and a
+    /// right-hand side of contiguous loops.
+    Scaled,
 }
 
 impl SumMethod {
-    /// Parses `auto`, `direct`, `fft` or `tables`.
+    /// Parses `auto`, `direct`, `fft`, `tables` or `scaled`.
     pub fn from_name(name: &str) -> Result<Self, crate::OdeError> {
         match name {
             "auto" => Ok(Self::Auto),
             "direct" => Ok(Self::Direct),
             "fft" => Ok(Self::Fft),
             "tables" => Ok(Self::Tables),
+            "scaled" => Ok(Self::Scaled),
             other => Err(crate::OdeError::InvalidOption(format!(
-                "unknown sum method '{other}' (expected auto, direct, fft or tables)"
+                "unknown sum method '{other}' (expected auto, direct, fft, tables or scaled)"
             ))),
         }
     }
@@ -109,6 +116,7 @@ impl SumMethod {
             Self::Direct => "direct",
             Self::Fft => "fft",
             Self::Tables => "tables",
+            Self::Scaled => "scaled",
         }
     }
 }

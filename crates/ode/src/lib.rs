@@ -25,6 +25,7 @@ mod init;
 mod lu;
 mod quadrature;
 mod rosenbrock;
+mod scaled;
 mod sectional;
 mod system;
 pub mod tableau;

@@ -46,6 +46,7 @@
 
 use crate::discrete::{Discrete, SumMethod};
 use crate::quadrature::gauss_legendre;
+use crate::scaled::Scaled;
 use rayon::prelude::*;
 use smolsed_kernel::{BinKind, Kernel, MassGrid};
 use std::sync::Arc;
@@ -90,6 +91,9 @@ pub struct Sectional {
     births: Vec<Birth>,
     /// The fully discrete sums, used instead of the tables when set.
     discrete: Option<Discrete>,
+    /// The tables held once per cell offset (homogeneous kernels), used
+    /// instead of `pairs` and `births` when set.
+    scaled: Option<Scaled>,
     /// Scratch for the limited state (no allocation per call).
     limited_state: Scratch,
 }
@@ -107,28 +111,28 @@ impl Clone for Scratch {
 }
 
 #[derive(Debug, Clone, Copy, Default)]
-struct Pair {
-    i: u32,
-    j: u32,
-    /// First index into `births`; the pair's births run to the next pair's.
-    birth_start: u32,
-    birth_end: u32,
+pub(crate) struct Pair {
+    pub(crate) i: u32,
+    pub(crate) j: u32,
+    /// First index into `births`; the pair's births run to `birth_end`.
+    pub(crate) birth_start: u32,
+    pub(crate) birth_end: u32,
     /// Coefficients of the collision rate, applied to
     /// `q = [N_i N_j, N_i S_j, S_i N_j, S_i S_j]`.
-    coll: [f64; 4],
+    pub(crate) coll: [f64; 4],
     /// Loss of `S_i` (test function ξ_i(x)).
-    loss_si: [f64; 4],
+    pub(crate) loss_si: [f64; 4],
     /// Loss of `S_j` (test function ξ_j(y)).
-    loss_sj: [f64; 4],
+    pub(crate) loss_sj: [f64; 4],
 }
 
 #[derive(Debug, Clone, Copy, Default)]
-struct Birth {
-    target: u32,
+pub(crate) struct Birth {
+    pub(crate) target: u32,
     /// Gain of `N_t` (or sink number).
-    n: [f64; 4],
+    pub(crate) n: [f64; 4],
     /// Gain of `S_t` (or, for the sink, mass).
-    s: [f64; 4],
+    pub(crate) s: [f64; 4],
 }
 
 #[inline(always)]
@@ -139,10 +143,11 @@ fn dot4(a: &[f64; 4], q: &[f64; 4]) -> f64 {
 impl Sectional {
     /// Builds the equations for `grid` and `kernel` with the sums of
     /// [`SumMethod::Auto`]: the fully discrete fast sums when every bin is
-    /// an integer mass (capped grid) and the kernel is separable, the pair
-    /// tables (cell pairs in parallel) otherwise.
+    /// an integer mass (capped grid) and the kernel is separable, the
+    /// scaled tables when the kernel is homogeneous (Galerkin scheme), the
+    /// pair tables (cell pairs in parallel) otherwise.
     pub fn new(grid: MassGrid, kernel: Arc<dyn Kernel>, scheme: Scheme) -> Self {
-        let sums = Self::resolve(&grid, kernel.as_ref(), SumMethod::Auto);
+        let sums = Self::resolve(&grid, kernel.as_ref(), SumMethod::Auto, scheme);
         Self::build(grid, kernel, scheme, sums, None)
     }
 
@@ -152,12 +157,13 @@ impl Sectional {
         grid.n_exact() == grid.len() && grid.is_capped()
     }
 
-    /// The sums `requested` resolves to on `grid` for `kernel` (never
-    /// `Auto`), or why they cannot be used.
+    /// The sums `requested` resolves to on `grid` for `kernel` and
+    /// `scheme` (never `Auto`), or why they cannot be used.
     pub fn check_sums(
         grid: &MassGrid,
         kernel: &dyn Kernel,
         requested: SumMethod,
+        scheme: Scheme,
     ) -> Result<SumMethod, crate::OdeError> {
         let discrete = Self::is_fully_discrete(grid);
         let separable = kernel.separable().is_some();
@@ -173,6 +179,16 @@ impl Sectional {
                 "the fft sums need a kernel with a separable form; kernel '{}' has none",
                 kernel.name()
             )),
+            SumMethod::Scaled if scheme != Scheme::Galerkin => bad(
+                "the scaled sums hold the tables of the galerkin scheme; use --scheme galerkin or the tables".into(),
+            ),
+            SumMethod::Scaled if !Scaled::applies(grid, kernel) => bad(format!(
+                "the scaled sums need a kernel with a degree of homogeneity (kernel '{}'{}) and a grid of whole geometric cells above its integer masses (this one has {} cells{})",
+                kernel.name(),
+                if kernel.homogeneity_degree().is_some() { " has one" } else { " has none" },
+                grid.len() - grid.n_exact(),
+                if grid.is_capped() { ", capped inside a cell or below the first" } else { "" }
+            )),
             SumMethod::Direct if !separable && grid.len() > smolsed_kernel::MAX_BINS => {
                 bad(format!(
                     "the direct sums of kernel '{}' (no separable form) tabulate K for every pair: {} masses is more than the limit of {}",
@@ -182,7 +198,7 @@ impl Sectional {
                 ))
             }
             _ => {
-                let sums = Self::resolve(grid, kernel, requested);
+                let sums = Self::resolve(grid, kernel, requested, scheme);
                 if sums == SumMethod::Tables && grid.len() > smolsed_kernel::MAX_BINS {
                     return bad(format!(
                         "the grid would have {} bins, more than the limit of {} for the pair tables (they grow as bins²; a fully discrete grid with a separable kernel needs none)",
@@ -195,10 +211,18 @@ impl Sectional {
         }
     }
 
-    fn resolve(grid: &MassGrid, kernel: &dyn Kernel, requested: SumMethod) -> SumMethod {
+    fn resolve(
+        grid: &MassGrid,
+        kernel: &dyn Kernel,
+        requested: SumMethod,
+        scheme: Scheme,
+    ) -> SumMethod {
         match requested {
             SumMethod::Auto if Self::is_fully_discrete(grid) && kernel.separable().is_some() => {
                 SumMethod::Fft
+            }
+            SumMethod::Auto if scheme == Scheme::Galerkin && Scaled::applies(grid, kernel) => {
+                SumMethod::Scaled
             }
             SumMethod::Auto => SumMethod::Tables,
             other => other,
@@ -212,7 +236,7 @@ impl Sectional {
         scheme: Scheme,
         sums: SumMethod,
     ) -> Result<Self, crate::OdeError> {
-        let sums = Self::check_sums(&grid, kernel.as_ref(), sums)?;
+        let sums = Self::check_sums(&grid, kernel.as_ref(), sums, scheme)?;
         Ok(Self::build(grid, kernel, scheme, sums, None))
     }
 
@@ -266,9 +290,10 @@ impl Sectional {
         self.discrete.as_ref().map_or(0, |d| d.active())
     }
 
-    /// The sums in use: `Tables`, `Direct` or `Fft`.
+    /// The sums in use: `Tables`, `Scaled`, `Direct` or `Fft`.
     pub fn sums(&self) -> SumMethod {
         match &self.discrete {
+            None if self.scaled.is_some() => SumMethod::Scaled,
             None => SumMethod::Tables,
             Some(d) if d.uses_fft() => SumMethod::Fft,
             Some(_) => SumMethod::Direct,
@@ -304,9 +329,32 @@ impl Sectional {
             grid.len() >= n_old && grid.bins()[..n_old] == self.grid.bins()[..],
             "the new grid must extend the old one"
         );
+        if let Some(sc) = &self.scaled
+            && Scaled::applies(&grid, self.kernel.as_ref())
+        {
+            let scaled = sc.grown(&grid, self.kernel.as_ref());
+            return Sectional {
+                centre: grid.bins().iter().map(|b| b.pivot).collect(),
+                half: grid.bins().iter().map(|b| 0.5 * b.width()).collect(),
+                exact: grid
+                    .bins()
+                    .iter()
+                    .map(|b| holds_a_point_mass(b, self.scheme))
+                    .collect(),
+                grid,
+                kernel: self.kernel.clone(),
+                scheme: self.scheme,
+                pairs: Vec::new(),
+                births: Vec::new(),
+                discrete: None,
+                scaled: Some(scaled),
+                limited_state: Scratch::default(),
+            };
+        }
         let sums = match self.sums() {
             SumMethod::Tables => SumMethod::Tables,
-            _ => Self::resolve(&grid, self.kernel.as_ref(), SumMethod::Auto),
+            SumMethod::Scaled => SumMethod::Tables,
+            _ => Self::resolve(&grid, self.kernel.as_ref(), SumMethod::Auto, self.scheme),
         };
         Self::build(grid, self.kernel.clone(), self.scheme, sums, Some(self))
     }
@@ -335,15 +383,28 @@ impl Sectional {
                 pairs: Vec::new(),
                 births: Vec::new(),
                 discrete: Some(discrete),
+                scaled: None,
                 limited_state: Scratch::default(),
             };
         }
-        let previous = previous.filter(|p| p.discrete.is_none());
-        let edges: Vec<f64> = bins
-            .iter()
-            .map(|b| b.lo)
-            .chain(std::iter::once(grid.top()))
-            .collect();
+        if sums == SumMethod::Scaled {
+            let scaled = Scaled::new(&grid, kernel.as_ref());
+            return Sectional {
+                grid,
+                kernel,
+                scheme,
+                centre,
+                half,
+                exact,
+                pairs: Vec::new(),
+                births: Vec::new(),
+                discrete: None,
+                scaled: Some(scaled),
+                limited_state: Scratch::default(),
+            };
+        }
+        let previous = previous.filter(|p| p.sums() == SumMethod::Tables);
+        let edges = split_edges(&grid);
         // pairs are stored row by row (j, then i ≤ j): an old row is a
         // contiguous run of the old table
         let old_rows = previous.map(|old| old.rows()).unwrap_or_default();
@@ -414,6 +475,7 @@ impl Sectional {
             pairs,
             births,
             discrete: None,
+            scaled: None,
             limited_state: Scratch::default(),
         }
     }
@@ -449,9 +511,13 @@ impl Sectional {
         DOF * (self.n_bins() + 1)
     }
 
-    /// Number of cell pairs in the pair tables (0 with the fully discrete sums).
+    /// Number of cell pairs in the pair tables (0 with the fully discrete
+    /// sums; with the scaled tables, the number the full tables would hold).
     pub fn n_pairs(&self) -> usize {
-        self.pairs.len()
+        match &self.scaled {
+            Some(sc) => sc.n_pairs(),
+            None => self.pairs.len(),
+        }
     }
 
     /// Floating-point operations of one right-hand side with the pair
@@ -460,9 +526,14 @@ impl Sectional {
     /// updates (the collision rate twice, the two first-moment losses:
     /// 7 + 2, 8, 8) and 16 per birth (two dot products and their
     /// updates): `29 P + 16 B` (0 with the fully discrete sums, whose
-    /// FFTs have no fixed count).
+    /// FFTs have no fixed count). With the scaled tables the count of their
+    /// loops: the same per cell pair, fewer for pairs of an integer mass,
+    /// whose `S` is zero.
     pub fn table_flops(&self) -> usize {
-        29 * self.pairs.len() + 16 * self.births.len()
+        match &self.scaled {
+            Some(sc) => sc.flops(),
+            None => 29 * self.pairs.len() + 16 * self.births.len(),
+        }
     }
 
     /// Pairs of integer masses `i ≤ j` with `i + j ≤ N` a fully discrete
@@ -508,6 +579,10 @@ impl Sectional {
             d.rhs(u, du);
             return;
         }
+        if let Some(sc) = &self.scaled {
+            sc.rhs(u, du, |n, s| Self::limited(n, s).0);
+            return;
+        }
         // the limited state, written into the odd slots of a local copy-free
         // view: v[2b] = N_b, v[2b+1] = S̃_b
         let mut v = self
@@ -549,12 +624,20 @@ impl Sectional {
             disc.jacobian(u, jac);
             return;
         }
+        let expanded;
+        let (pairs, births) = match &self.scaled {
+            Some(sc) => {
+                expanded = sc.expand();
+                (&expanded.0[..], &expanded.1[..])
+            }
+            None => (&self.pairs[..], &self.births[..]),
+        };
         let nb = self.n_bins();
         let lim: Vec<(f64, f64, f64)> = (0..nb)
             .map(|b| Self::limited(u[2 * b], u[2 * b + 1]))
             .collect();
         jac.fill(0.0);
-        for p in &self.pairs {
+        for p in pairs {
             let (i, j) = (p.i as usize, p.j as usize);
             let (ni, nj) = (u[2 * i], u[2 * j]);
             let (si, dsi_dn, dsi_ds) = lim[i];
@@ -583,7 +666,7 @@ impl Sectional {
             add(2 * j, &p.coll, -1.0);
             add(2 * i + 1, &p.loss_si, -1.0);
             add(2 * j + 1, &p.loss_sj, -1.0);
-            for b in &self.births[p.birth_start as usize..p.birth_end as usize] {
+            for b in &births[p.birth_start as usize..p.birth_end as usize] {
                 let t = b.target as usize;
                 add(2 * t, &b.n, 1.0);
                 add(2 * t + 1, &b.s, 1.0);
@@ -643,14 +726,48 @@ impl Sectional {
     }
 }
 
-struct TableBuilder<'a> {
-    grid: &'a MassGrid,
-    kernel: &'a dyn Kernel,
-    scheme: Scheme,
-    centre: &'a [f64],
-    half: &'a [f64],
-    exact: &'a [bool],
-    edges: &'a [f64],
+/// Builds the coefficients of cell pairs by quadrature.
+pub(crate) struct TableBuilder<'a> {
+    pub(crate) grid: &'a MassGrid,
+    pub(crate) kernel: &'a dyn Kernel,
+    pub(crate) scheme: Scheme,
+    pub(crate) centre: &'a [f64],
+    pub(crate) half: &'a [f64],
+    pub(crate) exact: &'a [bool],
+    /// Where the integrals are split: every bin edge, then the geometric
+    /// edges past the top (see [`split_edges`]).
+    pub(crate) edges: &'a [f64],
+}
+
+/// The edges the pair integrals are split at: every bin edge of `grid` and,
+/// past its top, the geometric edges the grid would have up to twice its
+/// top (the heaviest product), so that births into the sink are
+/// integrated piece by piece exactly as on a larger grid (the scaled tables
+/// fold those pieces into the sink; both agree to rounding).
+pub(crate) fn split_edges(grid: &MassGrid) -> Vec<f64> {
+    let top = grid.top();
+    let mut edges: Vec<f64> = grid
+        .bins()
+        .iter()
+        .map(|b| b.lo)
+        .chain(std::iter::once(top))
+        .collect();
+    let k = grid.n_exact();
+    if grid.len() > k {
+        let spec = grid.spec();
+        let mut g = grid.len() - k;
+        loop {
+            let e = spec.geometric_edge(g);
+            if e > top {
+                edges.push(e);
+            }
+            if e > 2.0 * top {
+                break;
+            }
+            g += 1;
+        }
+    }
+    edges
 }
 
 /// Appends a pair and its non-zero births to a row, unless the pair is
@@ -678,9 +795,9 @@ fn push_pair(row: &mut (Vec<Pair>, Vec<Birth>), acc: PairAccumulator) {
 }
 
 /// Accumulates the bilinear coefficients of one cell pair.
-struct PairAccumulator {
-    pair: Pair,
-    births: Vec<Birth>,
+pub(crate) struct PairAccumulator {
+    pub(crate) pair: Pair,
+    pub(crate) births: Vec<Birth>,
 }
 
 impl PairAccumulator {
@@ -787,7 +904,8 @@ impl TableBuilder<'_> {
         &self.edges[s..t.max(s)]
     }
 
-    fn pair(&self, i: usize, j: usize) -> PairAccumulator {
+    /// The coefficients of the cell pair `(i, j)`, `i ≤ j`.
+    pub(crate) fn pair(&self, i: usize, j: usize) -> PairAccumulator {
         let mut acc = PairAccumulator {
             pair: Pair {
                 i: i as u32,

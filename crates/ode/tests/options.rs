@@ -49,7 +49,8 @@ fn grid(exact_below: u64, max_mass: Option<f64>) -> MassGrid {
 }
 
 /// `auto` resolves to the fft sums on a fully discrete grid with a separable
-/// kernel, and to the pair tables when either condition fails.
+/// kernel, to the scaled tables on a hybrid grid with a homogeneous kernel
+/// (galerkin scheme), and to the pair tables otherwise.
 #[test]
 fn auto_sums_follow_the_grid_and_the_kernel() {
     let separable: Arc<dyn Kernel> = Arc::new(BuiltinKernel::Sum);
@@ -61,19 +62,58 @@ fn auto_sums_follow_the_grid_and_the_kernel() {
     let cases = [
         (discrete(), separable.clone(), SumMethod::Fft),
         (discrete(), other.clone(), SumMethod::Tables),
-        (hybrid(), separable.clone(), SumMethod::Tables),
+        (hybrid(), separable.clone(), SumMethod::Scaled),
         (hybrid(), other.clone(), SumMethod::Tables),
+        // a cap inside a cell truncates the top one: not a geometric grid
+        (grid(16, Some(1000.0)), separable.clone(), SumMethod::Tables),
     ];
     for (g, k, want) in cases {
         let name = k.name().to_string();
         assert_eq!(
-            Sectional::check_sums(&g, k.as_ref(), SumMethod::Auto).unwrap(),
+            Sectional::check_sums(&g, k.as_ref(), SumMethod::Auto, Scheme::Galerkin).unwrap(),
             want,
             "{name}"
         );
+        let fixed = Sectional::check_sums(&g, k.as_ref(), SumMethod::Auto, Scheme::FixedPivot);
+        let want_fixed = if want == SumMethod::Scaled {
+            SumMethod::Tables
+        } else {
+            want
+        };
+        assert_eq!(fixed.unwrap(), want_fixed, "{name}, fixed pivot");
         let sys = Sectional::with_sums(g, k, Scheme::Galerkin, SumMethod::Auto).unwrap();
         assert_eq!(sys.sums(), want, "{name}");
     }
+}
+
+/// The scaled sums asked for where they do not apply are refused with the
+/// reason: a kernel without a degree of homogeneity, a top cell truncated
+/// by the cap, the fixed-pivot scheme.
+#[test]
+fn scaled_sums_where_they_do_not_apply_are_refused() {
+    let sum: Arc<dyn Kernel> = Arc::new(BuiltinKernel::Sum);
+    let other: Arc<dyn Kernel> = Arc::new(NotSeparable);
+    let msg = |g: MassGrid, k: &Arc<dyn Kernel>, scheme| {
+        Sectional::check_sums(&g, k.as_ref(), SumMethod::Scaled, scheme)
+            .unwrap_err()
+            .to_string()
+    };
+    let m = msg(grid(16, None), &other, Scheme::Galerkin);
+    assert!(m.contains("homogeneity") && m.contains("has none"), "{m}");
+    let m = msg(grid(16, Some(1000.0)), &sum, Scheme::Galerkin);
+    assert!(m.contains("capped inside a cell"), "{m}");
+    let m = msg(grid(16, None), &sum, Scheme::FixedPivot);
+    assert!(m.contains("galerkin"), "{m}");
+    assert_eq!(
+        Sectional::check_sums(
+            &grid(16, None),
+            sum.as_ref(),
+            SumMethod::Scaled,
+            Scheme::Galerkin
+        )
+        .unwrap(),
+        SumMethod::Scaled
+    );
 }
 
 /// The LU workspace reports its dimension, also in its debug form.

@@ -4,7 +4,7 @@
 
 use proptest::prelude::*;
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
-use smolsed_ode::{Scheme, Sectional};
+use smolsed_ode::{Scheme, Sectional, SumMethod};
 use std::sync::Arc;
 
 fn system(
@@ -152,13 +152,20 @@ fn grown_tables_equal_fresh_tables() {
         BuiltinKernel::Sum,
         BuiltinKernel::diffsed(0.55, None).unwrap(),
     ] {
-        for scheme in [Scheme::Galerkin, Scheme::FixedPivot] {
+        for (scheme, sums) in [
+            (Scheme::Galerkin, SumMethod::Scaled),
+            (Scheme::Galerkin, SumMethod::Tables),
+            (Scheme::FixedPivot, SumMethod::Tables),
+        ] {
+            let kern: Arc<dyn Kernel> = Arc::new(kernel);
             let small = system(kernel, 16, 10, 200.0, None, scheme);
+            let small =
+                Sectional::with_sums(small.grid().clone(), kern.clone(), scheme, sums).unwrap();
             let mut grid = small.grid().clone();
             grid.grow_to(1e5);
             let grown = small.grown(grid.clone());
-            let kern: Arc<dyn Kernel> = Arc::new(kernel);
-            let fresh = Sectional::new(grid, kern, scheme);
+            let fresh = Sectional::with_sums(grid, kern, scheme, sums).unwrap();
+            assert_eq!(grown.sums(), sums);
             assert_eq!(grown.n_pairs(), fresh.n_pairs());
             let u = random_state(&fresh, &[0.2, 0.7, 0.4]);
             let (mut a, mut b) = (vec![0.0; fresh.dim()], vec![0.0; fresh.dim()]);
@@ -167,4 +174,76 @@ fn grown_tables_equal_fresh_tables() {
             assert_eq!(a, b, "{kernel:?} {scheme:?}");
         }
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 32,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5ca1_ed00),
+        ..ProptestConfig::default()
+    })]
+
+    /// The scaled tables (one cell pair per offset, scaled by r^λ) give the
+    /// right-hand side and Jacobian of the full pair tables, built pair by
+    /// pair by quadrature, to rounding: every component within 1e-12 of
+    /// the largest of its kind (N or S rates) and, where it is at least a
+    /// millionth of that, within 1e-9 relative (measured over the 32
+    /// cases: ≤ 5.3e-14 and ≤ 1.2e-10 for the right-hand side, ≤ 3.9e-14
+    /// and ≤ 3.2e-11 for the Jacobian). Uncapped grids and grids capped at a cell edge, whose
+    /// sink is reached through the virtual cells past the top.
+    #[test]
+    fn scaled_tables_equal_the_full_tables(
+        kernel in kernels(),
+        seed in prop::collection::vec(0.0f64..1.0, 5),
+        b in 3u64..30,
+        k in 1u64..20,
+        cells in 5usize..60,
+        capped in any::<bool>(),
+    ) {
+        let spec0 = GridSpec { exact_below: k, bins_per_decade: b, max_mass: None };
+        let top = spec0.geometric_edge(cells);
+        let spec = GridSpec { max_mass: capped.then_some(top), ..spec0 };
+        let grid = MassGrid::new(spec, top).unwrap();
+        prop_assert_eq!(grid.len(), k as usize + cells);
+        let kern: Arc<dyn Kernel> = Arc::new(kernel);
+        let scaled = Sectional::with_sums(grid.clone(), kern.clone(), Scheme::Galerkin, SumMethod::Scaled).unwrap();
+        let tables = Sectional::with_sums(grid, kern, Scheme::Galerkin, SumMethod::Tables).unwrap();
+        prop_assert_eq!(scaled.n_pairs(), tables.n_pairs());
+        let u = random_state(&tables, &seed);
+        let (mut a, mut t) = (vec![0.0; tables.dim()], vec![0.0; tables.dim()]);
+        scaled.rhs(&u, &mut a);
+        tables.rhs(&u, &mut t);
+        let (worst_abs, worst_rel) = compare(&a, &t);
+        prop_assert!(worst_abs <= 1e-12 && worst_rel <= 1e-9, "{worst_abs:e} {worst_rel:e}");
+        if tables.dim() <= 120 {
+            let d = tables.dim();
+            let (mut ja, mut jt) = (vec![0.0; d * d], vec![0.0; d * d]);
+            scaled.jacobian(&u, &mut ja);
+            tables.jacobian(&u, &mut jt);
+            let (worst_abs, worst_rel) = compare(&ja, &jt);
+            prop_assert!(worst_abs <= 1e-12 && worst_rel <= 1e-9, "{worst_abs:e} {worst_rel:e}");
+        }
+    }
+}
+
+/// The largest difference of `a` from `t` relative to the largest entry of
+/// `t` of the same parity (N and S rates have their own scales), and the
+/// largest relative difference over the entries at least 1e-6 of that.
+fn compare(a: &[f64], t: &[f64]) -> (f64, f64) {
+    let mut worst = (0.0f64, 0.0f64);
+    for parity in 0..2 {
+        let idx = || (parity..t.len()).step_by(2);
+        let scale = idx().map(|i| t[i].abs()).fold(0.0, f64::max);
+        if scale == 0.0 {
+            continue;
+        }
+        for i in idx() {
+            let d = (a[i] - t[i]).abs();
+            worst.0 = worst.0.max(d / scale);
+            if t[i].abs() >= 1e-6 * scale {
+                worst.1 = worst.1.max(d / t[i].abs());
+            }
+        }
+    }
+    worst
 }

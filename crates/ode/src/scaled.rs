@@ -1,0 +1,766 @@
+//! The Galerkin tables of a homogeneous kernel, one cell pair per offset.
+//!
+//! On the geometric part of the hybrid grid cell `c + 1` is cell `c` scaled
+//! by `r = 10^{1/B}`. For a kernel homogeneous of degree λ,
+//! `K(rx, ry) = r^λ K(x, y)`, the bilinear coefficients of the cell pair
+//! `(c, c + d)` are therefore those of `(0, d)` times `r^{λc}`, with every
+//! target moved up by `c` cells: the basis functions of a cell are
+//! normalised to its width (`∫ φ_N dx = 1`) and the first-moment test
+//! functions `ξ` are invariant, so only the kernel's factor remains. The
+//! sectional tables ([`crate::Sectional`], O(bins²) pairs built by
+//! quadrature) reduce to
+//!
+//! - the pairs of two integer masses (`K(K+1)/2`, built directly; only
+//!   `N_i N_j` enters, since an integer bin's `S` is zero),
+//! - the pairs of an integer mass and a cell (`K` per cell, built directly;
+//!   only `N_i N_j` and `N_i S_j` enter),
+//! - one row of cell pairs `(0, d)`, `d = 0 … cells − 1`,
+//!
+//! and a right-hand side is a pass over offsets `d` with contiguous,
+//! vectorisable loops over `c`: with `N'_c = r^{λc} N_c` and
+//! `S'_c = r^{λc} S̃_c` the pair's moments are
+//! `q = [N'_c N_{c+d}, N'_c S_{c+d}, S'_c N_{c+d}, S'_c S_{c+d}]` and every
+//! update is `dst[c + shift] += a·q` with one coefficient vector `a` for all
+//! `c`. The same numbers as the full tables to rounding (tested), and the
+//! build is O(bins) quadratures instead of O(bins²).
+//!
+//! Products past the grid's top are accumulated in virtual cells above it
+//! (the geometric edges the grid would have) and folded into the sink:
+//! number `Σ N_t`, mass `Σ (c_t N_t + h_t S_t)`, which is the integral of
+//! `x + y` over those births, so mass stays exactly conserved. The full
+//! tables split the integrals past the top at the same edges.
+
+use crate::sectional::{Birth, Pair, PairAccumulator, TableBuilder, split_edges};
+use rayon::prelude::*;
+use smolsed_kernel::{BinKind, GridSpec, Kernel, MassGrid};
+
+/// The scaled tables of one grid (see the module docs).
+#[derive(Debug)]
+pub(crate) struct Scaled {
+    /// Integer bins (`K`).
+    k: usize,
+    /// Geometric cells.
+    m: usize,
+    /// Bins of the accumulation space: the grid's, then the virtual cells
+    /// past its top that products can reach.
+    n_work: usize,
+    /// Centre and half-width of every bin of the accumulation space.
+    centre: Vec<f64>,
+    half: Vec<f64>,
+    /// `r^{λc}` for cell `c`.
+    sigma: Vec<f64>,
+    int_pairs: Vec<IntPair>,
+    int_births: Vec<IntBirth>,
+    /// Per cell `c`: the integer-mass pairs `(k, c)` as coefficient columns
+    /// over `k` (see [`MixedRow`]).
+    mixed: Vec<MixedRow>,
+    mixed_coef: Vec<f64>,
+    /// Per offset `d`: the coefficients of the cell pair `(0, d)`.
+    offsets: Vec<Offset>,
+    /// Cell pairs and integer pairs with a non-zero coefficient (the number
+    /// the full tables would hold), and of them the integer-cell pairs.
+    logical_pairs: usize,
+    mixed_pairs: usize,
+    work: std::sync::Mutex<Work>,
+}
+
+impl Clone for Scaled {
+    fn clone(&self) -> Self {
+        Scaled {
+            k: self.k,
+            m: self.m,
+            n_work: self.n_work,
+            centre: self.centre.clone(),
+            half: self.half.clone(),
+            sigma: self.sigma.clone(),
+            int_pairs: self.int_pairs.clone(),
+            int_births: self.int_births.clone(),
+            mixed: self.mixed.clone(),
+            mixed_coef: self.mixed_coef.clone(),
+            offsets: self.offsets.clone(),
+            logical_pairs: self.logical_pairs,
+            mixed_pairs: self.mixed_pairs,
+            work: std::sync::Mutex::new(Work::default()),
+        }
+    }
+}
+
+/// A pair of integer masses: only `q_0 = N_i N_j` enters.
+#[derive(Debug, Clone, Copy)]
+struct IntPair {
+    i: u32,
+    j: u32,
+    coll: f64,
+    birth_start: u32,
+    birth_end: u32,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct IntBirth {
+    /// Bin of the grid, or the sink (the grid's bin count).
+    target: u32,
+    /// Gain of `N_t` and of `S_t` per `N_i N_j` (for the sink, of its
+    /// number and mass).
+    n: f64,
+    s: f64,
+}
+
+/// The pairs `(k, c)`, `k = 0 … K − 1`, of cell `c`, stored as columns of
+/// length `K` from `start` in `mixed_coef`: the collision rate per
+/// `N_k N_c` and per `N_k S_c`, the loss of `S_c` per the same, then for
+/// each target `c + e`, `e < targets`, the gains of `N` and `S` per each.
+#[derive(Debug, Clone, Copy)]
+struct MixedRow {
+    start: usize,
+    targets: usize,
+}
+
+/// The cell pair `(0, d)`: collision rate, losses of `S_0` and `S_d`, and
+/// births into cells `d + e` (coefficients applied to the four moments).
+#[derive(Debug, Clone)]
+struct Offset {
+    coll: [f64; 4],
+    loss_si: [f64; 4],
+    loss_sj: [f64; 4],
+    births: Vec<(usize, [f64; 4], [f64; 4])>,
+    /// The updates of the right-hand side: of `N` and `S` of the lighter
+    /// cell (`−coll`, `−loss_si`), of the heavier (its births less its
+    /// losses), and the births into cells `d + e`, `e ≥ 1`.
+    lo_n: [f64; 4],
+    lo_s: [f64; 4],
+    hi_n: [f64; 4],
+    hi_s: [f64; 4],
+    later: Vec<(usize, [f64; 4], [f64; 4])>,
+}
+
+impl Offset {
+    fn new(
+        coll: [f64; 4],
+        loss_si: [f64; 4],
+        loss_sj: [f64; 4],
+        births: Vec<(usize, [f64; 4], [f64; 4])>,
+    ) -> Self {
+        let (mut hi_n, mut hi_s) = (neg(&coll), neg(&loss_sj));
+        let mut later = Vec::new();
+        for &(e, bn, bs) in &births {
+            if e == 0 {
+                for r in 0..4 {
+                    hi_n[r] += bn[r];
+                    hi_s[r] += bs[r];
+                }
+            } else {
+                later.push((e, bn, bs));
+            }
+        }
+        Offset {
+            lo_n: neg(&coll),
+            lo_s: neg(&loss_si),
+            hi_n,
+            hi_s,
+            later,
+            coll,
+            loss_si,
+            loss_sj,
+            births,
+        }
+    }
+}
+
+/// The accumulators of the cell pairs: updates of the lighter cell of a
+/// pair (`lo`), of the heavier (`hi`) and the births above it (`b`),
+/// indexed by cell; kept apart so that each loop writes distinct arrays.
+struct CellSums<'a> {
+    lo_n: &'a mut [f64],
+    lo_s: &'a mut [f64],
+    hi_n: &'a mut [f64],
+    hi_s: &'a mut [f64],
+    bn: &'a mut [f64],
+    bs: &'a mut [f64],
+}
+
+/// The cell pairs' sums (see [`Scaled`]): for every offset `d` and cell
+/// `c`, the moments `q` of the pair `(c, c + d)` from the scaled lighter
+/// moments `np`, `sp` and the heavier `nc`, `sc`, applied to each update.
+#[inline(always)]
+fn cell_sums_body(
+    offsets: &[Offset],
+    np: &[f64],
+    sp: &[f64],
+    nc: &[f64],
+    sc: &[f64],
+    out: CellSums<'_>,
+) {
+    let m = np.len();
+    for (d, off) in offsets.iter().enumerate() {
+        let len = m - d;
+        let (a, b) = (&np[..len], &sp[..len]);
+        let (x, y) = (&nc[d..m], &sc[d..m]);
+        let (lo_n, lo_s) = (&mut out.lo_n[..len], &mut out.lo_s[..len]);
+        let (hi_n, hi_s) = (&mut out.hi_n[d..m], &mut out.hi_s[d..m]);
+        let (cn, cs, hn, hs) = (off.lo_n, off.lo_s, off.hi_n, off.hi_s);
+        for i in 0..len {
+            let q = [a[i] * x[i], a[i] * y[i], b[i] * x[i], b[i] * y[i]];
+            lo_n[i] += cn[0] * q[0] + cn[1] * q[1] + cn[2] * q[2] + cn[3] * q[3];
+            lo_s[i] += cs[0] * q[0] + cs[1] * q[1] + cs[2] * q[2] + cs[3] * q[3];
+            hi_n[i] += hn[0] * q[0] + hn[1] * q[1] + hn[2] * q[2] + hn[3] * q[3];
+            hi_s[i] += hs[0] * q[0] + hs[1] * q[1] + hs[2] * q[2] + hs[3] * q[3];
+        }
+        for &(e, gn, gs) in &off.later {
+            let at = d + e;
+            let (bn, bs) = (&mut out.bn[at..at + len], &mut out.bs[at..at + len]);
+            for i in 0..len {
+                let q = [a[i] * x[i], a[i] * y[i], b[i] * x[i], b[i] * y[i]];
+                bn[i] += gn[0] * q[0] + gn[1] * q[1] + gn[2] * q[2] + gn[3] * q[3];
+                bs[i] += gs[0] * q[0] + gs[1] * q[1] + gs[2] * q[2] + gs[3] * q[3];
+            }
+        }
+    }
+}
+
+fn cell_sums(o: &[Offset], np: &[f64], sp: &[f64], nc: &[f64], sc: &[f64], out: CellSums<'_>) {
+    cell_sums_body(o, np, sp, nc, sc, out);
+}
+
+/// [`cell_sums`] compiled for AVX2 (four lanes; no fused multiply-add, so
+/// the numbers are those of the plain build bit for bit).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn cell_sums_avx2(o: &[Offset], np: &[f64], sp: &[f64], nc: &[f64], sc: &[f64], out: CellSums<'_>) {
+    cell_sums_body(o, np, sp, nc, sc, out);
+}
+
+/// Scratch of one right-hand side.
+#[derive(Debug, Default)]
+struct Work {
+    n: Vec<f64>,
+    s: Vec<f64>,
+    np: Vec<f64>,
+    sp: Vec<f64>,
+    dn: Vec<f64>,
+    ds: Vec<f64>,
+    /// The cell pairs' accumulators ([`CellSums`]).
+    acc: [Vec<f64>; 6],
+    /// Number and mass the integer pairs send past the top.
+    sink: [f64; 2],
+    col: Vec<f64>,
+}
+
+/// Columns per target in a mixed row and before the first target.
+const MIXED_HEAD: usize = 4;
+const MIXED_PER_TARGET: usize = 4;
+
+impl Scaled {
+    /// Whether `grid` and `kernel` admit the scaled tables: at least one
+    /// geometric cell, every cell a whole geometric cell (a cap inside a
+    /// cell truncates the top one) and a homogeneous kernel.
+    pub(crate) fn applies(grid: &MassGrid, kernel: &dyn Kernel) -> bool {
+        let k = grid.n_exact();
+        let spec = grid.spec();
+        kernel.homogeneity_degree().is_some_and(f64::is_finite)
+            && grid.len() > k
+            && grid.bins()[k..]
+                .iter()
+                .enumerate()
+                .all(|(c, b)| b.kind == BinKind::Cell && b.hi == spec.geometric_edge(c + 1))
+    }
+
+    /// Builds the tables (the grid and kernel satisfy [`Scaled::applies`]).
+    pub(crate) fn new(grid: &MassGrid, kernel: &dyn Kernel) -> Self {
+        Self::build(grid, kernel, None)
+    }
+
+    /// The tables of `grid`, a grown copy of the grid of `self` (built for
+    /// the same kernel): the integer pairs, the rows of the old cells and
+    /// the old offsets are kept (their products were already placed in the
+    /// cells past the old top, which are the new cells), only the new ones
+    /// are built.
+    pub(crate) fn grown(&self, grid: &MassGrid, kernel: &dyn Kernel) -> Self {
+        assert!(grid.n_exact() == self.k && grid.len() >= self.k + self.m);
+        Self::build(grid, kernel, Some(self))
+    }
+
+    fn build(grid: &MassGrid, kernel: &dyn Kernel, previous: Option<&Scaled>) -> Self {
+        let lambda = kernel
+            .homogeneity_degree()
+            .expect("the scaled tables need a homogeneous kernel");
+        let k = grid.n_exact();
+        let n = grid.len();
+        let m = n - k;
+        let spec = *grid.spec();
+        // the grid continued past its top far enough to hold every product
+        let ext_spec = GridSpec {
+            max_mass: None,
+            ..spec
+        };
+        let r = 10f64.powf(1.0 / spec.bins_per_decade as f64);
+        let ext = MassGrid::new(ext_spec, 2.0 * grid.top() * r * r)
+            .expect("a valid grid's spec stays valid without its cap");
+        assert!(
+            ext.bins()[..n] == grid.bins()[..],
+            "the continued grid starts with the grid's bins"
+        );
+        let bins = ext.bins();
+        let centre: Vec<f64> = bins.iter().map(|b| b.pivot).collect();
+        let half: Vec<f64> = bins.iter().map(|b| 0.5 * b.width()).collect();
+        let exact: Vec<bool> = bins.iter().map(|b| b.kind == BinKind::Exact).collect();
+        let edges: Vec<f64> = bins
+            .iter()
+            .map(|b| b.lo)
+            .chain(std::iter::once(ext.top()))
+            .collect();
+        let builder = TableBuilder {
+            grid: &ext,
+            kernel,
+            scheme: crate::Scheme::Galerkin,
+            centre: &centre,
+            half: &half,
+            exact: &exact,
+            edges: &edges,
+        };
+        let sink = ext.len() as u32;
+        let check = |acc: &PairAccumulator| {
+            assert!(
+                acc.births.iter().all(|b| b.target != sink),
+                "the continued grid holds every product"
+            );
+        };
+
+        // integer pairs, on the grid itself: a product of two integer masses
+        // is spread over the unit interval around it, which may straddle
+        // the top, and the sink takes it whole (as the full tables do)
+        let own_edges = split_edges(grid);
+        let own = TableBuilder {
+            grid,
+            edges: &own_edges,
+            centre: &centre[..n],
+            half: &half[..n],
+            exact: &exact[..n],
+            ..builder
+        };
+        let mut int_pairs = Vec::new();
+        let mut int_births = Vec::new();
+        let sink_n = n as u32;
+        let reuse = previous.filter(|old| old.int_births.iter().all(|b| b.target != sink_n));
+        if let Some(old) = reuse {
+            int_pairs.clone_from(&old.int_pairs);
+            int_births.clone_from(&old.int_births);
+        }
+        for j in (0..k).filter(|_| reuse.is_none()) {
+            for i in 0..=j {
+                let acc = own.pair(i, j);
+                let start = int_births.len() as u32;
+                int_births.extend(
+                    acc.births
+                        .iter()
+                        .filter(|b| b.n[0] != 0.0 || b.s[0] != 0.0)
+                        .map(|b| IntBirth {
+                            target: b.target,
+                            n: b.n[0],
+                            s: b.s[0],
+                        }),
+                );
+                let end = int_births.len() as u32;
+                if acc.pair.coll[0] != 0.0 || end > start {
+                    int_pairs.push(IntPair {
+                        i: i as u32,
+                        j: j as u32,
+                        coll: acc.pair.coll[0],
+                        birth_start: start,
+                        birth_end: end,
+                    });
+                }
+            }
+        }
+
+        // integer-cell pairs, one row per cell
+        let m_old = previous.map_or(0, |old| old.m);
+        let rows: Vec<Vec<PairAccumulator>> = (m_old..m)
+            .into_par_iter()
+            .map(|c| (0..k).map(|i| builder.pair(i, k + c)).collect())
+            .collect();
+        let mut mixed = Vec::with_capacity(m);
+        let mut mixed_coef = Vec::new();
+        let mut mixed_pairs = 0;
+        if let Some(old) = previous {
+            mixed.clone_from(&old.mixed);
+            mixed_coef.clone_from(&old.mixed_coef);
+            mixed_pairs = old.mixed_pairs;
+        }
+        for (c, row) in (m_old..m).zip(&rows) {
+            let j = k + c;
+            let targets = row
+                .iter()
+                .flat_map(|acc| {
+                    check(acc);
+                    acc.births.iter().map(|b| b.target as usize - j + 1)
+                })
+                .max()
+                .unwrap_or(0);
+            let start = mixed_coef.len();
+            mixed_coef.resize(start + (MIXED_HEAD + MIXED_PER_TARGET * targets) * k, 0.0);
+            let block = &mut mixed_coef[start..];
+            for (i, acc) in row.iter().enumerate() {
+                let p = &acc.pair;
+                block[i] = p.coll[0];
+                block[k + i] = p.coll[1];
+                block[2 * k + i] = p.loss_sj[0];
+                block[3 * k + i] = p.loss_sj[1];
+                for b in &acc.births {
+                    let e = b.target as usize - j;
+                    let col = (MIXED_HEAD + MIXED_PER_TARGET * e) * k;
+                    block[col + i] = b.n[0];
+                    block[col + k + i] = b.n[1];
+                    block[col + 2 * k + i] = b.s[0];
+                    block[col + 3 * k + i] = b.s[1];
+                }
+                if p.coll.iter().any(|&v| v != 0.0) || !acc.births.is_empty() {
+                    mixed_pairs += 1;
+                }
+            }
+            mixed.push(MixedRow { start, targets });
+        }
+
+        // the row of cell pairs (0, d)
+        let mut offsets: Vec<Offset> = previous.map_or_else(Vec::new, |old| old.offsets.clone());
+        let new_offsets: Vec<Offset> = (m_old..m)
+            .into_par_iter()
+            .map(|d| {
+                let acc = builder.pair(k, k + d);
+                check(&acc);
+                Offset::new(
+                    acc.pair.coll,
+                    acc.pair.loss_si,
+                    acc.pair.loss_sj,
+                    acc.births
+                        .iter()
+                        .filter(|b| b.n.iter().chain(b.s.iter()).any(|&v| v != 0.0))
+                        .map(|b| (b.target as usize - (k + d), b.n, b.s))
+                        .collect(),
+                )
+            })
+            .collect();
+        offsets.extend(new_offsets);
+
+        // the accumulation space: up to the highest target any pair reaches
+        let mut n_work = n;
+        for (c, row) in mixed.iter().enumerate() {
+            n_work = n_work.max(k + c + row.targets);
+        }
+        // the highest pair of every offset has j = m − 1
+        for off in &offsets {
+            for &(e, _, _) in &off.births {
+                n_work = n_work.max(k + m + e);
+            }
+        }
+        assert!(n_work <= ext.len(), "the continued grid holds every target");
+        let sigma = (0..m)
+            .map(|c| 10f64.powf(lambda * c as f64 / spec.bins_per_decade as f64))
+            .collect();
+        Scaled {
+            k,
+            m,
+            n_work,
+            centre: centre[..n_work].to_vec(),
+            half: half[..n_work].to_vec(),
+            sigma,
+            logical_pairs: int_pairs.len() + mixed_pairs + m * (m + 1) / 2,
+            mixed_pairs,
+            int_pairs,
+            int_births,
+            mixed,
+            mixed_coef,
+            offsets,
+            work: std::sync::Mutex::new(Work::default()),
+        }
+    }
+
+    /// Cell pairs the full tables would hold.
+    pub(crate) fn n_pairs(&self) -> usize {
+        self.logical_pairs
+    }
+
+    /// Floating-point operations of one right-hand side, counted from the
+    /// loops of [`Scaled::rhs`]: per integer pair 4 and 4 a birth; per
+    /// integer-cell row `10K + 5` and `8K + 8` a target (dot products over
+    /// the `K` integer masses); per cell pair 36 (its four moments and four
+    /// four-term updates) and 20 for each birth past the heavier cell;
+    /// the sums of the accumulators.
+    pub(crate) fn flops(&self) -> usize {
+        let k = self.k;
+        let int: usize = self
+            .int_pairs
+            .iter()
+            .map(|p| 4 + 4 * (p.birth_end - p.birth_start) as usize)
+            .sum();
+        let mixed: usize = self
+            .mixed
+            .iter()
+            .map(|r| 10 * k + 5 + r.targets * (8 * k + 8))
+            .sum();
+        let cells: usize = self
+            .offsets
+            .iter()
+            .enumerate()
+            .map(|(d, o)| (self.m - d) * (36 + 20 * o.later.len()))
+            .sum();
+        let virtual_cells = self.n_work - self.k - self.m;
+        int + mixed + cells + 4 * self.m + 6 * virtual_cells
+    }
+
+    /// Right-hand side from the numbers `N_b` and limited moments `S̃_b`
+    /// of the grid's `n` bins (`state(b)`), into `du` (the layout of
+    /// [`crate::Sectional`], sinks included).
+    pub(crate) fn rhs(&self, u: &[f64], du: &mut [f64], limited: impl Fn(f64, f64) -> f64) {
+        let (k, m) = (self.k, self.m);
+        let n = k + m;
+        let mut guard = self.work.lock().unwrap_or_else(|e| e.into_inner());
+        let w = &mut *guard;
+        w.n.resize(n, 0.0);
+        w.s.resize(n, 0.0);
+        w.np.resize(m, 0.0);
+        w.sp.resize(m, 0.0);
+        w.dn.clear();
+        w.dn.resize(self.n_work, 0.0);
+        w.ds.clear();
+        w.ds.resize(self.n_work, 0.0);
+        w.col.resize(m.max(k), 0.0);
+        for b in 0..n {
+            w.n[b] = u[2 * b];
+            w.s[b] = limited(u[2 * b], u[2 * b + 1]);
+        }
+        for c in 0..m {
+            w.np[c] = self.sigma[c] * w.n[k + c];
+            w.sp[c] = self.sigma[c] * w.s[k + c];
+        }
+        self.integer_pairs(w);
+        self.mixed_pairs(w);
+        self.cell_pairs(w);
+        for b in 0..n {
+            du[2 * b] = w.dn[b];
+            du[2 * b + 1] = w.ds[b];
+        }
+        let [mut number, mut mass] = w.sink;
+        for b in n..self.n_work {
+            number += w.dn[b];
+            mass += self.centre[b] * w.dn[b] + self.half[b] * w.ds[b];
+        }
+        du[2 * n] = number;
+        du[2 * n + 1] = mass;
+    }
+
+    fn integer_pairs(&self, w: &mut Work) {
+        let sink = self.k + self.m;
+        w.sink = [0.0; 2];
+        for p in &self.int_pairs {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let q = w.n[i] * w.n[j];
+            let c = p.coll * q;
+            w.dn[i] -= c;
+            w.dn[j] -= c;
+            for b in &self.int_births[p.birth_start as usize..p.birth_end as usize] {
+                let t = b.target as usize;
+                if t == sink {
+                    w.sink[0] += b.n * q;
+                    w.sink[1] += b.s * q;
+                } else {
+                    w.dn[t] += b.n * q;
+                    w.ds[t] += b.s * q;
+                }
+            }
+        }
+    }
+
+    fn mixed_pairs(&self, w: &mut Work) {
+        let k = self.k;
+        let Work {
+            n, s, dn, ds, col, ..
+        } = w;
+        let nk = &n[..k];
+        let col = &mut col[..k];
+        for (c, row) in self.mixed.iter().enumerate() {
+            let j = k + c;
+            let (x, y) = (n[j], s[j]);
+            let block = &self.mixed_coef[row.start..];
+            let column = |a: usize| &block[a * k..(a + 1) * k];
+            for ((o, &ni), (&c0, &c1)) in
+                col.iter_mut().zip(nk).zip(column(0).iter().zip(column(1)))
+            {
+                *o = ni * (c0 * x + c1 * y);
+            }
+            let mut total = 0.0;
+            for (d, &o) in dn[..k].iter_mut().zip(col.iter()) {
+                *d -= o;
+                total += o;
+            }
+            dn[j] -= total;
+            ds[j] -= x * dot(column(2), nk) + y * dot(column(3), nk);
+            for e in 0..row.targets {
+                let a = MIXED_HEAD + MIXED_PER_TARGET * e;
+                dn[j + e] += x * dot(column(a), nk) + y * dot(column(a + 1), nk);
+                ds[j + e] += x * dot(column(a + 2), nk) + y * dot(column(a + 3), nk);
+            }
+        }
+    }
+
+    fn cell_pairs(&self, w: &mut Work) {
+        let (k, m) = (self.k, self.m);
+        let Work {
+            n,
+            s,
+            np,
+            sp,
+            dn,
+            ds,
+            acc,
+            ..
+        } = w;
+        let [lo_n, lo_s, hi_n, hi_s, bn, bs] = acc;
+        for a in [&mut *lo_n, &mut *lo_s, &mut *hi_n, &mut *hi_s] {
+            a.clear();
+            a.resize(m, 0.0);
+        }
+        for a in [&mut *bn, &mut *bs] {
+            a.clear();
+            a.resize(self.n_work - k, 0.0);
+        }
+        let out = CellSums {
+            lo_n,
+            lo_s,
+            hi_n,
+            hi_s,
+            bn,
+            bs,
+        };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked above)
+            unsafe { cell_sums_avx2(&self.offsets, np, sp, &n[k..], &s[k..], out) };
+        } else {
+            cell_sums(&self.offsets, np, sp, &n[k..], &s[k..], out);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        cell_sums(&self.offsets, np, sp, &n[k..], &s[k..], out);
+        for c in 0..m {
+            dn[k + c] += (lo_n[c] + hi_n[c]) + bn[c];
+            ds[k + c] += (lo_s[c] + hi_s[c]) + bs[c];
+        }
+        for c in m..self.n_work - k {
+            dn[k + c] += bn[c];
+            ds[k + c] += bs[c];
+        }
+    }
+
+    /// The same equations as full pair tables in the layout of
+    /// [`crate::Sectional`] (targets past the top as sink births with
+    /// their mass), for the Jacobian.
+    pub(crate) fn expand(&self) -> (Vec<Pair>, Vec<Birth>) {
+        let (k, m) = (self.k, self.m);
+        let n = k + m;
+        let mut pairs = Vec::new();
+        let mut births: Vec<Birth> = Vec::new();
+        let push = |births: &mut Vec<Birth>, t: usize, bn: [f64; 4], bs: [f64; 4]| {
+            if t < n {
+                births.push(Birth {
+                    target: t as u32,
+                    n: bn,
+                    s: bs,
+                });
+            } else {
+                let (c, h) = (self.centre[t], self.half[t]);
+                births.push(Birth {
+                    target: n as u32,
+                    n: bn,
+                    s: std::array::from_fn(|r| c * bn[r] + h * bs[r]),
+                });
+            }
+        };
+        for p in &self.int_pairs {
+            let start = births.len() as u32;
+            for b in &self.int_births[p.birth_start as usize..p.birth_end as usize] {
+                // a sink birth holds its mass already
+                births.push(Birth {
+                    target: b.target,
+                    n: [b.n, 0.0, 0.0, 0.0],
+                    s: [b.s, 0.0, 0.0, 0.0],
+                });
+            }
+            pairs.push(Pair {
+                i: p.i,
+                j: p.j,
+                birth_start: start,
+                birth_end: births.len() as u32,
+                coll: [p.coll, 0.0, 0.0, 0.0],
+                ..Default::default()
+            });
+        }
+        for (c, row) in self.mixed.iter().enumerate() {
+            let j = k + c;
+            let block = &self.mixed_coef[row.start..];
+            let at = |a: usize, i: usize| block[a * k + i];
+            for i in 0..k {
+                let start = births.len() as u32;
+                for e in 0..row.targets {
+                    let a = MIXED_HEAD + MIXED_PER_TARGET * e;
+                    push(
+                        &mut births,
+                        j + e,
+                        [at(a, i), at(a + 1, i), 0.0, 0.0],
+                        [at(a + 2, i), at(a + 3, i), 0.0, 0.0],
+                    );
+                }
+                pairs.push(Pair {
+                    i: i as u32,
+                    j: j as u32,
+                    birth_start: start,
+                    birth_end: births.len() as u32,
+                    coll: [at(0, i), at(1, i), 0.0, 0.0],
+                    loss_sj: [at(2, i), at(3, i), 0.0, 0.0],
+                    ..Default::default()
+                });
+            }
+        }
+        for (d, off) in self.offsets.iter().enumerate() {
+            for c in 0..m - d {
+                let f = self.sigma[c];
+                let scale = |a: &[f64; 4]| a.map(|v| f * v);
+                let start = births.len() as u32;
+                for (e, bn, bs) in &off.births {
+                    push(&mut births, k + c + d + e, scale(bn), scale(bs));
+                }
+                pairs.push(Pair {
+                    i: (k + c) as u32,
+                    j: (k + c + d) as u32,
+                    birth_start: start,
+                    birth_end: births.len() as u32,
+                    coll: scale(&off.coll),
+                    loss_si: scale(&off.loss_si),
+                    loss_sj: scale(&off.loss_sj),
+                });
+            }
+        }
+        (pairs, births)
+    }
+}
+
+fn neg(a: &[f64; 4]) -> [f64; 4] {
+    a.map(|v| -v)
+}
+
+/// `Σ a_i b_i` in four interleaved partial sums (a fixed order, so the
+/// result does not depend on the machine).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ac, ar) = a.split_at(a.len() / 4 * 4);
+    let (bc, br) = b.split_at(ac.len());
+    for (x, y) in ac.chunks_exact(4).zip(bc.chunks_exact(4)) {
+        for r in 0..4 {
+            acc[r] += x[r] * y[r];
+        }
+    }
+    let mut tail = 0.0;
+    for (x, y) in ar.iter().zip(br) {
+        tail += x * y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
