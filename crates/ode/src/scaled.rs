@@ -105,10 +105,12 @@ struct IntBirth {
     s: f64,
 }
 
-/// The pairs `(k, c)`, `k = 0 … K − 1`, of cell `c`, stored as columns of
-/// length `K` from `start` in `mixed_coef`: the collision rate per
-/// `N_k N_c` and per `N_k S_c`, the loss of `S_c` per the same, then for
-/// each target `c + e`, `e < targets`, the gains of `N` and `S` per each.
+/// The pairs `(k, c)`, `k = 0 … K − 1`, of cell `c`, stored from `start`
+/// in `mixed_coef` as `K` lines of `4 + 4 targets` coefficients: the
+/// collision rate per `N_k N_c` and per `N_k S_c`, the loss of `S_c` per
+/// the same, then for each target `c + e`, `e < targets`, the gains of `N`
+/// and `S` per each. A right-hand side sums the lines weighted by `N_k`
+/// (one vector update per `k`) and applies `N_c`, `S_c` to the sums.
 #[derive(Debug, Clone, Copy)]
 struct MixedRow {
     start: usize,
@@ -125,11 +127,13 @@ struct Offset {
     births: Vec<(usize, [f64; 4], [f64; 4])>,
     /// The updates of the right-hand side: of `N` and `S` of the lighter
     /// cell (`−coll`, `−loss_si`), of the heavier (its births less its
-    /// losses), and the births into cells `d + e`, `e ≥ 1`.
+    /// losses), the births into the cell above it (`next`, if any) and
+    /// into cells `d + e`, `e ≥ 2`.
     lo_n: [f64; 4],
     lo_s: [f64; 4],
     hi_n: [f64; 4],
     hi_s: [f64; 4],
+    next: Option<([f64; 4], [f64; 4])>,
     later: Vec<(usize, [f64; 4], [f64; 4])>,
 }
 
@@ -141,15 +145,18 @@ impl Offset {
         births: Vec<(usize, [f64; 4], [f64; 4])>,
     ) -> Self {
         let (mut hi_n, mut hi_s) = (neg(&coll), neg(&loss_sj));
+        let mut next = None;
         let mut later = Vec::new();
         for &(e, bn, bs) in &births {
-            if e == 0 {
-                for r in 0..4 {
-                    hi_n[r] += bn[r];
-                    hi_s[r] += bs[r];
+            match e {
+                0 => {
+                    for r in 0..4 {
+                        hi_n[r] += bn[r];
+                        hi_s[r] += bs[r];
+                    }
                 }
-            } else {
-                later.push((e, bn, bs));
+                1 => next = Some((bn, bs)),
+                _ => later.push((e, bn, bs)),
             }
         }
         Offset {
@@ -157,6 +164,7 @@ impl Offset {
             lo_s: neg(&loss_si),
             hi_n,
             hi_s,
+            next,
             later,
             coll,
             loss_si,
@@ -182,7 +190,7 @@ struct CellSums<'a> {
 /// `c`, the moments `q` of the pair `(c, c + d)` from the scaled lighter
 /// moments `np`, `sp` and the heavier `nc`, `sc`, applied to each update.
 #[inline(always)]
-fn cell_sums_body(
+fn cell_sums(
     offsets: &[Offset],
     np: &[f64],
     sp: &[f64],
@@ -198,35 +206,41 @@ fn cell_sums_body(
         let (lo_n, lo_s) = (&mut out.lo_n[..len], &mut out.lo_s[..len]);
         let (hi_n, hi_s) = (&mut out.hi_n[d..m], &mut out.hi_s[d..m]);
         let (cn, cs, hn, hs) = (off.lo_n, off.lo_s, off.hi_n, off.hi_s);
-        for i in 0..len {
-            let q = [a[i] * x[i], a[i] * y[i], b[i] * x[i], b[i] * y[i]];
-            lo_n[i] += cn[0] * q[0] + cn[1] * q[1] + cn[2] * q[2] + cn[3] * q[3];
-            lo_s[i] += cs[0] * q[0] + cs[1] * q[1] + cs[2] * q[2] + cs[3] * q[3];
-            hi_n[i] += hn[0] * q[0] + hn[1] * q[1] + hn[2] * q[2] + hn[3] * q[3];
-            hi_s[i] += hs[0] * q[0] + hs[1] * q[1] + hs[2] * q[2] + hs[3] * q[3];
+        let apply =
+            |c: &[f64; 4], q: &[f64; 4]| c[0] * q[0] + c[1] * q[1] + c[2] * q[2] + c[3] * q[3];
+        if let Some((gn, gs)) = off.next {
+            let (bn, bs) = (
+                &mut out.bn[d + 1..d + 1 + len],
+                &mut out.bs[d + 1..d + 1 + len],
+            );
+            for i in 0..len {
+                let q = [a[i] * x[i], a[i] * y[i], b[i] * x[i], b[i] * y[i]];
+                lo_n[i] += apply(&cn, &q);
+                lo_s[i] += apply(&cs, &q);
+                hi_n[i] += apply(&hn, &q);
+                hi_s[i] += apply(&hs, &q);
+                bn[i] += apply(&gn, &q);
+                bs[i] += apply(&gs, &q);
+            }
+        } else {
+            for i in 0..len {
+                let q = [a[i] * x[i], a[i] * y[i], b[i] * x[i], b[i] * y[i]];
+                lo_n[i] += apply(&cn, &q);
+                lo_s[i] += apply(&cs, &q);
+                hi_n[i] += apply(&hn, &q);
+                hi_s[i] += apply(&hs, &q);
+            }
         }
         for &(e, gn, gs) in &off.later {
             let at = d + e;
             let (bn, bs) = (&mut out.bn[at..at + len], &mut out.bs[at..at + len]);
             for i in 0..len {
                 let q = [a[i] * x[i], a[i] * y[i], b[i] * x[i], b[i] * y[i]];
-                bn[i] += gn[0] * q[0] + gn[1] * q[1] + gn[2] * q[2] + gn[3] * q[3];
-                bs[i] += gs[0] * q[0] + gs[1] * q[1] + gs[2] * q[2] + gs[3] * q[3];
+                bn[i] += apply(&gn, &q);
+                bs[i] += apply(&gs, &q);
             }
         }
     }
-}
-
-fn cell_sums(o: &[Offset], np: &[f64], sp: &[f64], nc: &[f64], sc: &[f64], out: CellSums<'_>) {
-    cell_sums_body(o, np, sp, nc, sc, out);
-}
-
-/// [`cell_sums`] compiled for AVX2 (four lanes; no fused multiply-add, so
-/// the numbers are those of the plain build bit for bit).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn cell_sums_avx2(o: &[Offset], np: &[f64], sp: &[f64], nc: &[f64], sc: &[f64], out: CellSums<'_>) {
-    cell_sums_body(o, np, sp, nc, sc, out);
 }
 
 /// Scratch of one right-hand side.
@@ -397,21 +411,16 @@ impl Scaled {
                 .max()
                 .unwrap_or(0);
             let start = mixed_coef.len();
-            mixed_coef.resize(start + (MIXED_HEAD + MIXED_PER_TARGET * targets) * k, 0.0);
+            let width = MIXED_HEAD + MIXED_PER_TARGET * targets;
+            mixed_coef.resize(start + width * k, 0.0);
             let block = &mut mixed_coef[start..];
             for (i, acc) in row.iter().enumerate() {
                 let p = &acc.pair;
-                block[i] = p.coll[0];
-                block[k + i] = p.coll[1];
-                block[2 * k + i] = p.loss_sj[0];
-                block[3 * k + i] = p.loss_sj[1];
+                let line = &mut block[i * width..(i + 1) * width];
+                line[..4].copy_from_slice(&[p.coll[0], p.coll[1], p.loss_sj[0], p.loss_sj[1]]);
                 for b in &acc.births {
-                    let e = b.target as usize - j;
-                    let col = (MIXED_HEAD + MIXED_PER_TARGET * e) * k;
-                    block[col + i] = b.n[0];
-                    block[col + k + i] = b.n[1];
-                    block[col + 2 * k + i] = b.s[0];
-                    block[col + 3 * k + i] = b.s[1];
+                    let a = MIXED_HEAD + MIXED_PER_TARGET * (b.target as usize - j);
+                    line[a..a + 4].copy_from_slice(&[b.n[0], b.n[1], b.s[0], b.s[1]]);
                 }
                 if p.coll.iter().any(|&v| v != 0.0) || !acc.births.is_empty() {
                     mixed_pairs += 1;
@@ -481,10 +490,11 @@ impl Scaled {
 
     /// Floating-point operations of one right-hand side, counted from the
     /// loops of [`Scaled::rhs`]: per integer pair 4 and 4 a birth; per
-    /// integer-cell row `10K + 5` and `8K + 8` a target (dot products over
-    /// the `K` integer masses); per cell pair 36 (its four moments and four
-    /// four-term updates) and 20 for each birth past the heavier cell;
-    /// the sums of the accumulators.
+    /// integer-cell row `2K (4 + 4 targets) + 5K + 8 + 8 targets` (the
+    /// lines weighted by the integer masses' numbers); per cell pair 36
+    /// (its four moments and four four-term updates), 16 for the births
+    /// into the next cell and 20 for each birth further up; the sums of
+    /// the accumulators.
     pub(crate) fn flops(&self) -> usize {
         let k = self.k;
         let int: usize = self
@@ -495,13 +505,15 @@ impl Scaled {
         let mixed: usize = self
             .mixed
             .iter()
-            .map(|r| 10 * k + 5 + r.targets * (8 * k + 8))
+            .map(|r| {
+                2 * k * (MIXED_HEAD + MIXED_PER_TARGET * r.targets) + 5 * k + 8 + 8 * r.targets
+            })
             .sum();
         let cells: usize = self
             .offsets
             .iter()
             .enumerate()
-            .map(|(d, o)| (self.m - d) * (36 + 20 * o.later.len()))
+            .map(|(d, o)| (self.m - d) * (36 + 16 * o.next.iter().len() + 20 * o.later.len()))
             .sum();
         let virtual_cells = self.n_work - self.k - self.m;
         int + mixed + cells + 4 * self.m + 6 * virtual_cells
@@ -532,9 +544,15 @@ impl Scaled {
             w.np[c] = self.sigma[c] * w.n[k + c];
             w.sp[c] = self.sigma[c] * w.s[k + c];
         }
-        self.integer_pairs(w);
-        self.mixed_pairs(w);
-        self.cell_pairs(w);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked above)
+            unsafe { self.sums_avx2(w) };
+        } else {
+            self.sums(w);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.sums(w);
         for b in 0..n {
             du[2 * b] = w.dn[b];
             du[2 * b + 1] = w.ds[b];
@@ -548,6 +566,28 @@ impl Scaled {
         du[2 * n + 1] = mass;
     }
 
+    /// The pairs' sums into the accumulators of `w`.
+    #[inline(always)]
+    fn sums_body(&self, w: &mut Work) {
+        self.integer_pairs(w);
+        self.mixed_pairs(w);
+        self.cell_pairs(w);
+    }
+
+    fn sums(&self, w: &mut Work) {
+        self.sums_body(w);
+    }
+
+    /// [`Scaled::sums`] compiled for AVX2 (four lanes; no fused
+    /// multiply-add, so the numbers are those of the plain build bit for
+    /// bit).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn sums_avx2(&self, w: &mut Work) {
+        self.sums_body(w);
+    }
+
+    #[inline(always)]
     fn integer_pairs(&self, w: &mut Work) {
         let sink = self.k + self.m;
         w.sink = [0.0; 2];
@@ -570,38 +610,46 @@ impl Scaled {
         }
     }
 
+    #[inline(always)]
     fn mixed_pairs(&self, w: &mut Work) {
         let k = self.k;
         let Work {
             n, s, dn, ds, col, ..
         } = w;
-        let nk = &n[..k];
-        let col = &mut col[..k];
         for (c, row) in self.mixed.iter().enumerate() {
             let j = k + c;
             let (x, y) = (n[j], s[j]);
-            let block = &self.mixed_coef[row.start..];
-            let column = |a: usize| &block[a * k..(a + 1) * k];
-            for ((o, &ni), (&c0, &c1)) in
-                col.iter_mut().zip(nk).zip(column(0).iter().zip(column(1)))
-            {
-                *o = ni * (c0 * x + c1 * y);
+            let width = MIXED_HEAD + MIXED_PER_TARGET * row.targets;
+            let block = &self.mixed_coef[row.start..row.start + width * k];
+            col.clear();
+            col.resize(width, 0.0);
+            // the common widths with the sums held in registers
+            match width {
+                8 => col.copy_from_slice(&mixed_lines::<8>(block, n, dn, x, y)),
+                12 => col.copy_from_slice(&mixed_lines::<12>(block, n, dn, x, y)),
+                16 => col.copy_from_slice(&mixed_lines::<16>(block, n, dn, x, y)),
+                20 => col.copy_from_slice(&mixed_lines::<20>(block, n, dn, x, y)),
+                24 => col.copy_from_slice(&mixed_lines::<24>(block, n, dn, x, y)),
+                _ => {
+                    for (i, line) in block.chunks_exact(width).enumerate() {
+                        let ni = n[i];
+                        dn[i] -= ni * (line[0] * x + line[1] * y);
+                        for (g, &a) in col.iter_mut().zip(line) {
+                            *g += a * ni;
+                        }
+                    }
+                }
             }
-            let mut total = 0.0;
-            for (d, &o) in dn[..k].iter_mut().zip(col.iter()) {
-                *d -= o;
-                total += o;
-            }
-            dn[j] -= total;
-            ds[j] -= x * dot(column(2), nk) + y * dot(column(3), nk);
-            for e in 0..row.targets {
-                let a = MIXED_HEAD + MIXED_PER_TARGET * e;
-                dn[j + e] += x * dot(column(a), nk) + y * dot(column(a + 1), nk);
-                ds[j + e] += x * dot(column(a + 2), nk) + y * dot(column(a + 3), nk);
+            dn[j] -= col[0] * x + col[1] * y;
+            ds[j] -= col[2] * x + col[3] * y;
+            for (e, g) in col[MIXED_HEAD..].chunks_exact(MIXED_PER_TARGET).enumerate() {
+                dn[j + e] += g[0] * x + g[1] * y;
+                ds[j + e] += g[2] * x + g[3] * y;
             }
         }
     }
 
+    #[inline(always)]
     fn cell_pairs(&self, w: &mut Work) {
         let (k, m) = (self.k, self.m);
         let Work {
@@ -631,14 +679,6 @@ impl Scaled {
             bn,
             bs,
         };
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked above)
-            unsafe { cell_sums_avx2(&self.offsets, np, sp, &n[k..], &s[k..], out) };
-        } else {
-            cell_sums(&self.offsets, np, sp, &n[k..], &s[k..], out);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
         cell_sums(&self.offsets, np, sp, &n[k..], &s[k..], out);
         for c in 0..m {
             dn[k + c] += (lo_n[c] + hi_n[c]) + bn[c];
@@ -695,8 +735,9 @@ impl Scaled {
         }
         for (c, row) in self.mixed.iter().enumerate() {
             let j = k + c;
+            let width = MIXED_HEAD + MIXED_PER_TARGET * row.targets;
             let block = &self.mixed_coef[row.start..];
-            let at = |a: usize, i: usize| block[a * k + i];
+            let at = |a: usize, i: usize| block[i * width + a];
             for i in 0..k {
                 let start = births.len() as u32;
                 for e in 0..row.targets {
@@ -742,25 +783,28 @@ impl Scaled {
     }
 }
 
-fn neg(a: &[f64; 4]) -> [f64; 4] {
-    a.map(|v| -v)
-}
-
-/// `Σ a_i b_i` in four interleaved partial sums (a fixed order, so the
-/// result does not depend on the machine).
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ac, ar) = a.split_at(a.len() / 4 * 4);
-    let (bc, br) = b.split_at(ac.len());
-    for (x, y) in ac.chunks_exact(4).zip(bc.chunks_exact(4)) {
-        for r in 0..4 {
-            acc[r] += x[r] * y[r];
+/// The lines of a mixed row of width `W` summed with the integer masses'
+/// numbers `n` as weights, and the integer masses' losses taken from `dn`
+/// (the same operations in the same order as the general width).
+#[inline(always)]
+fn mixed_lines<const W: usize>(
+    block: &[f64],
+    n: &[f64],
+    dn: &mut [f64],
+    x: f64,
+    y: f64,
+) -> [f64; W] {
+    let mut g = [0.0; W];
+    for (i, line) in block.chunks_exact(W).enumerate() {
+        let ni = n[i];
+        dn[i] -= ni * (line[0] * x + line[1] * y);
+        for a in 0..W {
+            g[a] += line[a] * ni;
         }
     }
-    let mut tail = 0.0;
-    for (x, y) in ar.iter().zip(br) {
-        tail += x * y;
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+    g
+}
+
+fn neg(a: &[f64; 4]) -> [f64; 4] {
+    a.map(|v| -v)
 }
