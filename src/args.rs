@@ -78,7 +78,7 @@ pub struct SolverArgs {
     /// Absolute tolerance [default: 1e-12 × n0].
     #[arg(long, allow_negative_numbers = true)]
     pub atol: Option<f64>,
-    /// Collision sums: auto, direct (every pair), fft (prefix-sum losses, FFT gains) or tables (the pair tables) [default: auto: fft when every mass up to --max-mass has its own bin, tables otherwise].
+    /// Collision sums: auto, direct (every pair), fft (prefix-sum losses, FFT gains), tables (the pair tables) or scaled (the pair tables held once per cell offset, for the built-in kernels on a hybrid grid) [default: auto: fft when every mass up to --max-mass has its own bin, scaled for a built-in kernel on a hybrid grid whose top is a cell edge (galerkin), tables otherwise].
     #[arg(long)]
     pub discrete_sums: Option<String>,
 }

@@ -114,9 +114,13 @@ def run(
     rtol, atol
         Tolerances of the integrator. [1e-6, 1e-12 × n0]
     discrete_sums
-        How a fully discrete grid (``exact_below`` ≥ ``max_mass``) sums its
-        pairs: ``"auto"``, ``"direct"``, ``"fft"`` or ``"tables"``. [auto:
-        fft for a separable built-in kernel, else the pair tables]
+        How the collision sums are evaluated: ``"auto"``, ``"direct"`` or
+        ``"fft"`` (a fully discrete grid, ``exact_below`` ≥ ``max_mass``),
+        ``"tables"`` (the pair tables, every grid) or ``"scaled"`` (the
+        same tables held once per cell offset: built-in kernels on a hybrid
+        grid whose top is a cell edge, galerkin scheme). [auto: fft for a
+        separable built-in kernel on a fully discrete grid, scaled for a
+        built-in kernel on a hybrid grid, else the pair tables]
     """
     return _core.run_ode(_given(locals()))
 

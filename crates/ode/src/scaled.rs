@@ -522,7 +522,15 @@ impl Scaled {
     /// Right-hand side from the numbers `N_b` and limited moments `S̃_b`
     /// of the grid's `n` bins (`state(b)`), into `du` (the layout of
     /// [`crate::Sectional`], sinks included).
-    pub(crate) fn rhs(&self, u: &[f64], du: &mut [f64], limited: impl Fn(f64, f64) -> f64) {
+    /// `simd`: use the AVX2 copy of the sums where the CPU has AVX2 (the
+    /// same numbers bit for bit; tested).
+    pub(crate) fn rhs(
+        &self,
+        u: &[f64],
+        du: &mut [f64],
+        limited: impl Fn(f64, f64) -> f64,
+        simd: bool,
+    ) {
         let (k, m) = (self.k, self.m);
         let n = k + m;
         let mut guard = self.work.lock().unwrap_or_else(|e| e.into_inner());
@@ -545,14 +553,17 @@ impl Scaled {
             w.sp[c] = self.sigma[c] * w.s[k + c];
         }
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if simd && std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2 (checked above)
             unsafe { self.sums_avx2(w) };
         } else {
             self.sums(w);
         }
         #[cfg(not(target_arch = "x86_64"))]
-        self.sums(w);
+        {
+            let _ = simd;
+            self.sums(w);
+        }
         for b in 0..n {
             du[2 * b] = w.dn[b];
             du[2 * b + 1] = w.ds[b];

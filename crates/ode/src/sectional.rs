@@ -580,7 +580,7 @@ impl Sectional {
             return;
         }
         if let Some(sc) = &self.scaled {
-            sc.rhs(u, du, |n, s| Self::limited(n, s).0);
+            sc.rhs(u, du, |n, s| Self::limited(n, s).0, true);
             return;
         }
         // the limited state, written into the odd slots of a local copy-free
@@ -610,6 +610,21 @@ impl Sectional {
                 du[2 * t] += dot4(&b.n, &q);
                 du[2 * t + 1] += dot4(&b.s, &q);
             }
+        }
+    }
+
+    /// [`Sectional::rhs`] without the AVX2 copy of the scaled tables' sums
+    /// (the portable build's code path; the same numbers bit for bit, which
+    /// a test checks). Identical to `rhs` for the other sums.
+    #[doc(hidden)]
+    pub fn rhs_portable(&self, u: &[f64], du: &mut [f64]) {
+        match &self.scaled {
+            Some(sc) => {
+                assert_eq!(u.len(), self.dim());
+                assert_eq!(du.len(), self.dim());
+                sc.rhs(u, du, |n, s| Self::limited(n, s).0, false)
+            }
+            None => self.rhs(u, du),
         }
     }
 

@@ -197,3 +197,55 @@ fn moments_of_a_linear_cell_profile_by_hand() {
     }
     assert!((sys.bin_mass(&u, b) / want[1] - 1.0).abs() < 1e-14);
 }
+
+/// A whole run on the scaled tables and on the full pair tables (the
+/// paper's case, diffsed α = 0.55 from rods, 10 bins per decade, to
+/// t = 4.7 and 6.9 at rtol 1e-10, both growing the grid three times): the
+/// same grids, and every bin's number within 1e-6 wherever it exceeds 1e-9
+/// of the largest. Measured 1.05e-7, in the steep front, which is the
+/// runs' own integration error there (the tables at rtol 1e-10 against
+/// 1e-11 differ by 1.2e-7 in the same bin): the two step sequences part at
+/// rounding; the right-hand sides agree to rounding
+/// (`scaled_tables_equal_the_full_tables` in properties.rs).
+#[test]
+fn a_run_on_the_scaled_tables_matches_the_full_tables() {
+    let spec = GridSpec {
+        exact_below: 16,
+        bins_per_decade: 10,
+        max_mass: None,
+    };
+    let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+    let run = |sums| {
+        let mut options = SolverOptions::defaults(1.0);
+        options.method = smolsed_ode::Method::Dopri54;
+        options.sums = sums;
+        (options.rtol, options.atol) = (1e-10, 1e-18);
+        smolsed_ode::solve_from_init(
+            spec,
+            kernel.clone(),
+            Scheme::Galerkin,
+            smolsed_ode::Init::Rods,
+            1.0,
+            &smolsed_ode::Outputs::Times(vec![4.7, 6.9]),
+            &options,
+            |_, _| {},
+        )
+        .unwrap()
+    };
+    let (scaled, tables) = (run(SumMethod::Auto), run(SumMethod::Tables));
+    assert_eq!(scaled.system.sums(), SumMethod::Scaled);
+    assert_eq!(tables.system.sums(), SumMethod::Tables);
+    assert_eq!(scaled.stats.grid_growths, 3);
+    assert_eq!(tables.stats.grid_growths, 3);
+    let mut worst = 0.0f64;
+    for (a, b) in scaled.snapshots.iter().zip(&tables.snapshots) {
+        assert_eq!((a.t, a.n_bins), (b.t, b.n_bins));
+        let peak = (0..b.n_bins).map(|k| b.state[2 * k]).fold(0.0, f64::max);
+        for k in 0..b.n_bins {
+            if b.state[2 * k] > 1e-9 * peak {
+                worst = worst.max((a.state[2 * k] / b.state[2 * k] - 1.0).abs());
+            }
+        }
+    }
+    assert!(worst <= 1e-6, "{worst:e}");
+}

@@ -189,7 +189,8 @@ proptest! {
     /// the largest of its kind (N or S rates) and, where it is at least a
     /// millionth of that, within 1e-9 relative (measured over the 32
     /// cases: ≤ 5.3e-14 and ≤ 1.2e-10 for the right-hand side, ≤ 3.9e-14
-    /// and ≤ 3.2e-11 for the Jacobian). Uncapped grids and grids capped at a cell edge, whose
+    /// and ≤ 3.2e-11 for the Jacobian); the AVX2 copy of the sums gives
+    /// the portable copy's numbers bit for bit. Uncapped grids and grids capped at a cell edge, whose
     /// sink is reached through the virtual cells past the top.
     #[test]
     fn scaled_tables_equal_the_full_tables(
@@ -213,6 +214,10 @@ proptest! {
         let (mut a, mut t) = (vec![0.0; tables.dim()], vec![0.0; tables.dim()]);
         scaled.rhs(&u, &mut a);
         tables.rhs(&u, &mut t);
+        // the AVX2 copy of the sums and the portable one: the same bits
+        let mut portable = vec![0.0; tables.dim()];
+        scaled.rhs_portable(&u, &mut portable);
+        prop_assert_eq!(&portable, &a);
         let (worst_abs, worst_rel) = compare(&a, &t);
         prop_assert!(worst_abs <= 1e-12 && worst_rel <= 1e-9, "{worst_abs:e} {worst_rel:e}");
         if tables.dim() <= 120 {

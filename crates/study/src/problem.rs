@@ -79,8 +79,9 @@ pub struct RunOptions {
     pub rtol: Option<f64>,
     /// Absolute tolerance [1e-12 × n0] (ODE).
     pub atol: Option<f64>,
-    /// Collision sums: auto, direct, fft or tables [auto: fft on a fully
-    /// discrete grid, tables otherwise] (ODE).
+    /// Collision sums: auto, direct, fft, tables or scaled [auto: fft on a
+    /// fully discrete grid, scaled for a homogeneous kernel on a hybrid
+    /// grid of whole cells (galerkin), tables otherwise] (ODE).
     pub discrete_sums: Option<String>,
     /// Initial clusters per run [100000] (MC).
     pub particles: Option<i64>,
