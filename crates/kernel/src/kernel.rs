@@ -45,6 +45,15 @@ pub trait Kernel: Debug + Send + Sync {
         }
     }
 
+    /// K at one `x` and many `y`: `out[n] = K(x, ys[n])` (the same numbers
+    /// as [`Kernel::rate`]; a kernel may compute its `x` factors once). The
+    /// default calls [`Kernel::rate`] for each.
+    fn rates_from(&self, x: f64, ys: &[f64], out: &mut [f64]) {
+        for (o, &y) in out.iter_mut().zip(ys) {
+            *o = self.rate(x, y);
+        }
+    }
+
     /// True when one call of [`Kernel::rates`] over many points is much
     /// cheaper than a call of [`Kernel::rate`] per point. Table builders
     /// (the ODE's pair tables) then collect the points of a build first and
@@ -299,6 +308,27 @@ impl Kernel for BuiltinKernel {
                 let r = 1.0 / df;
                 let s = x.powf(r) + y.powf(r);
                 (x.powf(a) - y.powf(a)).abs() * s * s
+            }
+        }
+    }
+
+    /// The powers of `x` once, then two per `y` for diffsed (the same
+    /// expression as [`Kernel::rate`], so the same numbers).
+    fn rates_from(&self, x: f64, ys: &[f64], out: &mut [f64]) {
+        match *self {
+            Self::Diffsed { alpha, df } => {
+                let a = alpha - 1.0 / df;
+                let r = 1.0 / df;
+                let (xr, xa) = (x.powf(r), x.powf(a));
+                for (o, &y) in out.iter_mut().zip(ys) {
+                    let s = xr + y.powf(r);
+                    *o = (xa - y.powf(a)).abs() * s * s;
+                }
+            }
+            _ => {
+                for (o, &y) in out.iter_mut().zip(ys) {
+                    *o = self.rate(x, y);
+                }
             }
         }
     }

@@ -96,6 +96,28 @@ fn hybrid_rhs(c: &mut Criterion) {
         }
     }
     group.finish();
+    // building the equations of the same grids (both sums build in parallel)
+    let mut group = c.benchmark_group("hybrid_tables");
+    group.sample_size(10);
+    for bpd in [20u64, 80] {
+        for sums in [SumMethod::Scaled, SumMethod::Tables] {
+            let spec = GridSpec {
+                exact_below: 16,
+                bins_per_decade: bpd,
+                max_mass: None,
+            };
+            let grid = MassGrid::new(spec, 1e6).unwrap();
+            let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+            group.bench_with_input(BenchmarkId::new(sums.name(), bpd), &bpd, |b, _| {
+                b.iter(|| {
+                    Sectional::with_sums(grid.clone(), kernel.clone(), Scheme::Galerkin, sums)
+                        .unwrap()
+                        .n_pairs()
+                })
+            });
+        }
+    }
+    group.finish();
 }
 
 /// A fully discrete diffsed system on masses 1..=n with an exponential
@@ -183,7 +205,13 @@ fn discrete_runs(c: &mut Criterion) {
     group.finish();
 }
 
-fn run_case(kernel: BuiltinKernel, init: Init, outputs: &Outputs, method: Method) -> f64 {
+fn run_case(
+    kernel: BuiltinKernel,
+    init: Init,
+    outputs: &Outputs,
+    method: Method,
+    sums: SumMethod,
+) -> f64 {
     let spec = GridSpec {
         exact_below: 16,
         bins_per_decade: 20,
@@ -192,6 +220,7 @@ fn run_case(kernel: BuiltinKernel, init: Init, outputs: &Outputs, method: Method
     let kern: Arc<dyn Kernel> = Arc::new(kernel);
     let mut opt = SolverOptions::defaults(1.0);
     opt.method = method;
+    opt.sums = sums;
     let sol = solve_from_init(
         spec,
         kern,
@@ -213,12 +242,19 @@ fn whole_runs(c: &mut Criterion) {
     let paper = Outputs::SValues(vec![20.0, 50.0, 150.0, 400.0, 1000.0]);
     let diffsed = BuiltinKernel::diffsed(0.55, None).unwrap();
     for method in [Method::Dopri54, Method::Rodas4] {
-        group.bench_function(format!("sum_to_s1e4_B20/{}", method.name()), |b| {
-            b.iter(|| run_case(BuiltinKernel::Sum, Init::Monodisperse, &sum, method))
-        });
-        group.bench_function(format!("default_paper_run/{}", method.name()), |b| {
-            b.iter(|| run_case(diffsed, Init::Rods, &paper, method))
-        });
+        // the scaled tables (auto), and the full pair tables beside them
+        for sums in [SumMethod::Auto, SumMethod::Tables] {
+            let tag = match sums {
+                SumMethod::Auto => String::new(),
+                other => format!("/{}", other.name()),
+            };
+            group.bench_function(format!("sum_to_s1e4_B20/{}{tag}", method.name()), |b| {
+                b.iter(|| run_case(BuiltinKernel::Sum, Init::Monodisperse, &sum, method, sums))
+            });
+            group.bench_function(format!("default_paper_run/{}{tag}", method.name()), |b| {
+                b.iter(|| run_case(diffsed, Init::Rods, &paper, method, sums))
+            });
+        }
     }
     group.finish();
 }

@@ -388,10 +388,12 @@ impl Scaled {
 
         // integer-cell pairs, one row per cell
         let m_old = previous.map_or(0, |old| old.m);
-        let rows: Vec<Vec<PairAccumulator>> = (m_old..m)
-            .into_par_iter()
-            .map(|c| (0..k).map(|i| builder.pair(i, k + c)).collect())
-            .collect();
+        // the threads only for a build worth waking them (a few microseconds
+        // a pair; a grown default grid adds ~340 pairs)
+        let parallel = (m - m_old) * (k + 1) >= PARALLEL_PAIRS;
+        let rows: Vec<Vec<PairAccumulator>> = map_cells(m_old..m, parallel, |c| {
+            (0..k).map(|i| builder.pair(i, k + c)).collect()
+        });
         let mut mixed = Vec::with_capacity(m);
         let mut mixed_coef = Vec::new();
         let mut mixed_pairs = 0;
@@ -431,23 +433,20 @@ impl Scaled {
 
         // the row of cell pairs (0, d)
         let mut offsets: Vec<Offset> = previous.map_or_else(Vec::new, |old| old.offsets.clone());
-        let new_offsets: Vec<Offset> = (m_old..m)
-            .into_par_iter()
-            .map(|d| {
-                let acc = builder.pair(k, k + d);
-                check(&acc);
-                Offset::new(
-                    acc.pair.coll,
-                    acc.pair.loss_si,
-                    acc.pair.loss_sj,
-                    acc.births
-                        .iter()
-                        .filter(|b| b.n.iter().chain(b.s.iter()).any(|&v| v != 0.0))
-                        .map(|b| (b.target as usize - (k + d), b.n, b.s))
-                        .collect(),
-                )
-            })
-            .collect();
+        let new_offsets: Vec<Offset> = map_cells(m_old..m, parallel, |d| {
+            let acc = builder.pair(k, k + d);
+            check(&acc);
+            Offset::new(
+                acc.pair.coll,
+                acc.pair.loss_si,
+                acc.pair.loss_sj,
+                acc.births
+                    .iter()
+                    .filter(|b| b.n.iter().chain(b.s.iter()).any(|&v| v != 0.0))
+                    .map(|b| (b.target as usize - (k + d), b.n, b.s))
+                    .collect(),
+            )
+        });
         offsets.extend(new_offsets);
 
         // the accumulation space: up to the highest target any pair reaches
@@ -814,6 +813,23 @@ fn mixed_lines<const W: usize>(
         }
     }
     g
+}
+
+/// Pair quadratures from which a build uses the thread pool.
+const PARALLEL_PAIRS: usize = 1024;
+
+/// `f` over `cells`, on the thread pool if `parallel` (the same results in
+/// the same order either way).
+fn map_cells<T: Send>(
+    cells: std::ops::Range<usize>,
+    parallel: bool,
+    f: impl Fn(usize) -> T + Sync + Send,
+) -> Vec<T> {
+    if parallel {
+        cells.into_par_iter().map(f).collect()
+    } else {
+        cells.map(f).collect()
+    }
 }
 
 fn neg(a: &[f64; 4]) -> [f64; 4] {

@@ -954,17 +954,26 @@ impl TableBuilder<'_> {
             .flat_map(|&e| [e - ylo, e - yhi])
             .collect();
         let mut inner_breaks: Vec<f64> = Vec::with_capacity(8);
+        let (mut ys, mut ws, mut ks) = (Vec::new(), Vec::new(), Vec::new());
         self.integrate_bin(i, &outer_breaks, |x, wx| {
             let phi_i = self.basis(i, x);
             let xi_i = self.xi(i, x);
             inner_breaks.clear();
             inner_breaks.extend(self.edges_in(x + ylo, x + yhi).iter().map(|&e| e - x));
             inner_breaks.push(x); // kink of |x^a − y^a| on the diagonal
-            // inner integral, one target per sub-interval
+            // inner integral, one target per sub-interval; the kernel at
+            // all its points in one call
+            ys.clear();
+            ws.clear();
             self.integrate_bin(j, &inner_breaks, |y, wy| {
-                let k = self.kernel.rate(x, y);
+                ys.push(y);
+                ws.push(wy);
+            });
+            ks.resize(ys.len(), 0.0);
+            self.kernel.rates_from(x, &ys, &mut ks);
+            for ((&y, &wy), &k) in ys.iter().zip(&ws).zip(&ks) {
                 if k == 0.0 {
-                    return;
+                    continue;
                 }
                 let phi_j = self.basis(j, y);
                 let z = x + y;
@@ -989,7 +998,7 @@ impl TableBuilder<'_> {
                     // as the integer bins do, so that cells are filled
                     // smoothly rather than as a comb of one to three masses
                     self.deposit_unit_interval(z, q, &mut acc);
-                    return;
+                    continue;
                 }
                 let second = if sink { z } else { self.xi(t, z) };
                 let b = acc.birth(t as u32);
@@ -997,7 +1006,7 @@ impl TableBuilder<'_> {
                     b.n[m] += q[m];
                     b.s[m] += q[m] * second;
                 }
-            });
+            }
         });
         acc
     }
