@@ -9,8 +9,9 @@ Prints, as medians of REPEATS alternating repetitions:
 * a whole `smolsed run` process against `smolsed.run()` in a running
   interpreter, for the default run and a fully discrete 1000-mass run;
 * the ODE's table build (`run.json` solver.stats.table_seconds, summed over
-  the grid's growth) with the built-in diffsed kernel against the same kernel
-  as a numpy callable, and the whole solve.
+  the grid's growth) with the built-in diffsed kernel (scaled tables, and
+  the full pair tables) against the same kernel as a numpy callable (full
+  pair tables), and the whole solve.
 """
 
 import json
@@ -69,10 +70,17 @@ for name, args, kw in cases:
 
 print()
 print(f"{'kernel':28} {'tables':>10} {'whole solve':>12}")
-for label, kernel in [("built-in diffsed", None), ("numpy callable diffsed", diffsed(0.55))]:
+# the built-in kernel takes the scaled tables; a callable (no degree of
+# homogeneity) the full pair tables, which the built-in gives with
+# discrete_sums="tables"
+for label, kw in [
+    ("built-in diffsed (scaled)", {}),
+    ("built-in diffsed, full tables", dict(discrete_sums="tables")),
+    ("numpy callable diffsed", dict(kernel=diffsed(0.55))),
+]:
     tab, tot = [], []
     for _ in range(REPEATS):
-        r = smolsed.run(kernel=kernel)
+        r = smolsed.run(**kw)
         st = r.parameters["solver"]["stats"]
         tab.append(st["table_seconds"])
         tot.append(st["wall_seconds"])

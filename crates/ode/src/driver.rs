@@ -245,8 +245,10 @@ pub fn solve_from_init(
         .max_mass
         .unwrap_or_else(|| 10.0 * (spec.exact_below as f64 + 0.5).max(init.max_mass()));
     let grid = MassGrid::new(spec, top).map_err(|e| OdeError::InvalidOption(e.to_string()))?;
-    if Sectional::check_sums(&grid, kernel.as_ref(), options.sums, scheme)? == SumMethod::Tables
-        && grid.len() > smolsed_kernel::MAX_BINS
+    if matches!(
+        Sectional::check_sums(&grid, kernel.as_ref(), options.sums, scheme)?,
+        SumMethod::Tables | SumMethod::Scaled
+    ) && grid.len() > smolsed_kernel::MAX_BINS
     {
         return Err(OdeError::InvalidOption(format!(
             "the grid would start with {} bins, more than the limit of {} for the pair tables (lower the largest mass, the integer masses K or the bins per decade)",

@@ -54,6 +54,7 @@ pub(crate) struct Scaled {
     /// Per cell `c`: the integer-mass pairs `(k, c)` as coefficient columns
     /// over `k` (see [`MixedRow`]).
     mixed: Vec<MixedRow>,
+    mixed_targets: Vec<MixedTarget>,
     mixed_coef: Vec<f64>,
     /// Per offset `d`: the coefficients of the cell pair `(0, d)`.
     offsets: Vec<Offset>,
@@ -76,6 +77,7 @@ impl Clone for Scaled {
             int_pairs: self.int_pairs.clone(),
             int_births: self.int_births.clone(),
             mixed: self.mixed.clone(),
+            mixed_targets: self.mixed_targets.clone(),
             mixed_coef: self.mixed_coef.clone(),
             offsets: self.offsets.clone(),
             logical_pairs: self.logical_pairs,
@@ -105,16 +107,26 @@ struct IntBirth {
     s: f64,
 }
 
-/// The pairs `(k, c)`, `k = 0 … K − 1`, of cell `c`, stored from `start`
-/// in `mixed_coef` as `K` lines of `4 + 4 targets` coefficients: the
-/// collision rate per `N_k N_c` and per `N_k S_c`, the loss of `S_c` per
-/// the same, then for each target `c + e`, `e < targets`, the gains of `N`
-/// and `S` per each. A right-hand side sums the lines weighted by `N_k`
-/// (one vector update per `k`) and applies `N_c`, `S_c` to the sums.
+/// The pairs `(k, c)`, `k = 0 … K − 1`, of cell `c`: from `start` in
+/// `mixed_coef` four columns of length `K` (the collision rate per
+/// `N_k N_c` and per `N_k S_c`, the loss of `S_c` per each), and its
+/// births, `mixed_targets[targets.0..targets.1]`.
 #[derive(Debug, Clone, Copy)]
 struct MixedRow {
     start: usize,
-    targets: usize,
+    targets: (usize, usize),
+}
+
+/// The births of a mixed row into cell `c + e`, from the integer masses
+/// `k_lo..k_hi` (a contiguous range: products grow with `k`): from `at` in
+/// `mixed_coef` four columns of length `k_hi − k_lo`, the gains of `N` per
+/// `N_k N_c` and per `N_k S_c`, then of `S` per each.
+#[derive(Debug, Clone, Copy)]
+struct MixedTarget {
+    e: usize,
+    k_lo: usize,
+    k_hi: usize,
+    at: usize,
 }
 
 /// The cell pair `(0, d)`: collision rate, losses of `S_0` and `S_d`, and
@@ -256,12 +268,9 @@ struct Work {
     acc: [Vec<f64>; 6],
     /// Number and mass the integer pairs send past the top.
     sink: [f64; 2],
-    col: Vec<f64>,
 }
 
 /// Columns per target in a mixed row and before the first target.
-const MIXED_HEAD: usize = 4;
-const MIXED_PER_TARGET: usize = 4;
 
 impl Scaled {
     /// Whether `grid` and `kernel` admit the scaled tables: at least one
@@ -396,39 +405,57 @@ impl Scaled {
         });
         let mut mixed = Vec::with_capacity(m);
         let mut mixed_coef = Vec::new();
+        let mut mixed_targets = Vec::new();
         let mut mixed_pairs = 0;
         if let Some(old) = previous {
             mixed.clone_from(&old.mixed);
             mixed_coef.clone_from(&old.mixed_coef);
+            mixed_targets.clone_from(&old.mixed_targets);
             mixed_pairs = old.mixed_pairs;
         }
         for (c, row) in (m_old..m).zip(&rows) {
             let j = k + c;
-            let targets = row
-                .iter()
-                .flat_map(|acc| {
-                    check(acc);
-                    acc.births.iter().map(|b| b.target as usize - j + 1)
-                })
-                .max()
-                .unwrap_or(0);
             let start = mixed_coef.len();
-            let width = MIXED_HEAD + MIXED_PER_TARGET * targets;
-            mixed_coef.resize(start + width * k, 0.0);
-            let block = &mut mixed_coef[start..];
+            mixed_coef.resize(start + 4 * k, 0.0);
             for (i, acc) in row.iter().enumerate() {
+                check(acc);
                 let p = &acc.pair;
-                let line = &mut block[i * width..(i + 1) * width];
-                line[..4].copy_from_slice(&[p.coll[0], p.coll[1], p.loss_sj[0], p.loss_sj[1]]);
-                for b in &acc.births {
-                    let a = MIXED_HEAD + MIXED_PER_TARGET * (b.target as usize - j);
-                    line[a..a + 4].copy_from_slice(&[b.n[0], b.n[1], b.s[0], b.s[1]]);
+                for (col, v) in [p.coll[0], p.coll[1], p.loss_sj[0], p.loss_sj[1]]
+                    .into_iter()
+                    .enumerate()
+                {
+                    mixed_coef[start + col * k + i] = v;
                 }
                 if p.coll.iter().any(|&v| v != 0.0) || !acc.births.is_empty() {
                     mixed_pairs += 1;
                 }
             }
-            mixed.push(MixedRow { start, targets });
+            // the integer masses reaching each target: a contiguous range
+            let mut reach: std::collections::BTreeMap<usize, (usize, usize)> = Default::default();
+            for (i, acc) in row.iter().enumerate() {
+                for b in &acc.births {
+                    let r = reach.entry(b.target as usize - j).or_insert((i, i + 1));
+                    *r = (r.0.min(i), r.1.max(i + 1));
+                }
+            }
+            let first = mixed_targets.len();
+            for (e, (k_lo, k_hi)) in reach {
+                let at = mixed_coef.len();
+                let len = k_hi - k_lo;
+                mixed_coef.resize(at + 4 * len, 0.0);
+                for (i, acc) in row.iter().enumerate().take(k_hi).skip(k_lo) {
+                    if let Some(b) = acc.births.iter().find(|b| b.target as usize == j + e) {
+                        for (col, v) in [b.n[0], b.n[1], b.s[0], b.s[1]].into_iter().enumerate() {
+                            mixed_coef[at + col * len + i - k_lo] = v;
+                        }
+                    }
+                }
+                mixed_targets.push(MixedTarget { e, k_lo, k_hi, at });
+            }
+            mixed.push(MixedRow {
+                start,
+                targets: (first, mixed_targets.len()),
+            });
         }
 
         // the row of cell pairs (0, d)
@@ -452,7 +479,9 @@ impl Scaled {
         // the accumulation space: up to the highest target any pair reaches
         let mut n_work = n;
         for (c, row) in mixed.iter().enumerate() {
-            n_work = n_work.max(k + c + row.targets);
+            for t in &mixed_targets[row.targets.0..row.targets.1] {
+                n_work = n_work.max(k + c + t.e + 1);
+            }
         }
         // the highest pair of every offset has j = m − 1
         for off in &offsets {
@@ -476,6 +505,7 @@ impl Scaled {
             int_pairs,
             int_births,
             mixed,
+            mixed_targets,
             mixed_coef,
             offsets,
             work: std::sync::Mutex::new(Work::default()),
@@ -489,8 +519,9 @@ impl Scaled {
 
     /// Floating-point operations of one right-hand side, counted from the
     /// loops of [`Scaled::rhs`]: per integer pair 4 and 4 a birth; per
-    /// integer-cell row `2K (4 + 4 targets) + 5K + 8 + 8 targets` (the
-    /// lines weighted by the integer masses' numbers); per cell pair 36
+    /// integer-cell row `13K + 6` (the integer masses' losses and four dot
+    /// products over them) and `8 L + 6` a target reached from `L` integer
+    /// masses; per cell pair 36
     /// (its four moments and four four-term updates), 16 for the births
     /// into the next cell and 20 for each birth further up; the sums of
     /// the accumulators.
@@ -501,13 +532,13 @@ impl Scaled {
             .iter()
             .map(|p| 4 + 4 * (p.birth_end - p.birth_start) as usize)
             .sum();
-        let mixed: usize = self
-            .mixed
-            .iter()
-            .map(|r| {
-                2 * k * (MIXED_HEAD + MIXED_PER_TARGET * r.targets) + 5 * k + 8 + 8 * r.targets
-            })
-            .sum();
+        let mixed: usize = 13 * k * self.m
+            + 6 * self.m
+            + self
+                .mixed_targets
+                .iter()
+                .map(|t| 8 * (t.k_hi - t.k_lo) + 6)
+                .sum::<usize>();
         let cells: usize = self
             .offsets
             .iter()
@@ -542,7 +573,6 @@ impl Scaled {
         w.dn.resize(self.n_work, 0.0);
         w.ds.clear();
         w.ds.resize(self.n_work, 0.0);
-        w.col.resize(m.max(k), 0.0);
         for b in 0..n {
             w.n[b] = u[2 * b];
             w.s[b] = limited(u[2 * b], u[2 * b + 1]);
@@ -623,38 +653,28 @@ impl Scaled {
     #[inline(always)]
     fn mixed_pairs(&self, w: &mut Work) {
         let k = self.k;
-        let Work {
-            n, s, dn, ds, col, ..
-        } = w;
+        let Work { n, s, dn, ds, .. } = w;
+        let nk = &n[..k];
+        let (dn_int, dn_cells) = dn.split_at_mut(k);
+        let ds_cells = &mut ds[k..];
         for (c, row) in self.mixed.iter().enumerate() {
-            let j = k + c;
-            let (x, y) = (n[j], s[j]);
-            let width = MIXED_HEAD + MIXED_PER_TARGET * row.targets;
-            let block = &self.mixed_coef[row.start..row.start + width * k];
-            col.clear();
-            col.resize(width, 0.0);
-            // the common widths with the sums held in registers
-            match width {
-                8 => col.copy_from_slice(&mixed_lines::<8>(block, n, dn, x, y)),
-                12 => col.copy_from_slice(&mixed_lines::<12>(block, n, dn, x, y)),
-                16 => col.copy_from_slice(&mixed_lines::<16>(block, n, dn, x, y)),
-                20 => col.copy_from_slice(&mixed_lines::<20>(block, n, dn, x, y)),
-                24 => col.copy_from_slice(&mixed_lines::<24>(block, n, dn, x, y)),
-                _ => {
-                    for (i, line) in block.chunks_exact(width).enumerate() {
-                        let ni = n[i];
-                        dn[i] -= ni * (line[0] * x + line[1] * y);
-                        for (g, &a) in col.iter_mut().zip(line) {
-                            *g += a * ni;
-                        }
-                    }
-                }
+            let (x, y) = (n[k + c], s[k + c]);
+            let cols = &self.mixed_coef[row.start..row.start + 4 * k];
+            let (c0, rest) = cols.split_at(k);
+            let (c1, rest) = rest.split_at(k);
+            let (l0, l1) = rest.split_at(k);
+            for (((d, &ni), &a), &b) in dn_int.iter_mut().zip(nk).zip(c0).zip(c1) {
+                *d -= ni * (a * x + b * y);
             }
-            dn[j] -= col[0] * x + col[1] * y;
-            ds[j] -= col[2] * x + col[3] * y;
-            for (e, g) in col[MIXED_HEAD..].chunks_exact(MIXED_PER_TARGET).enumerate() {
-                dn[j + e] += g[0] * x + g[1] * y;
-                ds[j + e] += g[2] * x + g[3] * y;
+            dn_cells[c] -= x * dot(c0, nk) + y * dot(c1, nk);
+            ds_cells[c] -= x * dot(l0, nk) + y * dot(l1, nk);
+            for t in &self.mixed_targets[row.targets.0..row.targets.1] {
+                let len = t.k_hi - t.k_lo;
+                let nr = &nk[t.k_lo..t.k_hi];
+                let b = &self.mixed_coef[t.at..t.at + 4 * len];
+                let col = |r: usize| &b[r * len..(r + 1) * len];
+                dn_cells[c + t.e] += x * dot(col(0), nr) + y * dot(col(1), nr);
+                ds_cells[c + t.e] += x * dot(col(2), nr) + y * dot(col(3), nr);
             }
         }
     }
@@ -745,27 +765,28 @@ impl Scaled {
         }
         for (c, row) in self.mixed.iter().enumerate() {
             let j = k + c;
-            let width = MIXED_HEAD + MIXED_PER_TARGET * row.targets;
-            let block = &self.mixed_coef[row.start..];
-            let at = |a: usize, i: usize| block[i * width + a];
+            let col = |r: usize, i: usize| self.mixed_coef[row.start + r * k + i];
             for i in 0..k {
                 let start = births.len() as u32;
-                for e in 0..row.targets {
-                    let a = MIXED_HEAD + MIXED_PER_TARGET * e;
-                    push(
-                        &mut births,
-                        j + e,
-                        [at(a, i), at(a + 1, i), 0.0, 0.0],
-                        [at(a + 2, i), at(a + 3, i), 0.0, 0.0],
-                    );
+                for t in &self.mixed_targets[row.targets.0..row.targets.1] {
+                    if (t.k_lo..t.k_hi).contains(&i) {
+                        let len = t.k_hi - t.k_lo;
+                        let at = |r: usize| self.mixed_coef[t.at + r * len + i - t.k_lo];
+                        push(
+                            &mut births,
+                            j + t.e,
+                            [at(0), at(1), 0.0, 0.0],
+                            [at(2), at(3), 0.0, 0.0],
+                        );
+                    }
                 }
                 pairs.push(Pair {
                     i: i as u32,
                     j: j as u32,
                     birth_start: start,
                     birth_end: births.len() as u32,
-                    coll: [at(0, i), at(1, i), 0.0, 0.0],
-                    loss_sj: [at(2, i), at(3, i), 0.0, 0.0],
+                    coll: [col(0, i), col(1, i), 0.0, 0.0],
+                    loss_sj: [col(2, i), col(3, i), 0.0, 0.0],
                     ..Default::default()
                 });
             }
@@ -793,26 +814,22 @@ impl Scaled {
     }
 }
 
-/// The lines of a mixed row of width `W` summed with the integer masses'
-/// numbers `n` as weights, and the integer masses' losses taken from `dn`
-/// (the same operations in the same order as the general width).
+/// `Σ a_i b_i` in four interleaved partial sums (a fixed order, so the
+/// result does not depend on the machine).
 #[inline(always)]
-fn mixed_lines<const W: usize>(
-    block: &[f64],
-    n: &[f64],
-    dn: &mut [f64],
-    x: f64,
-    y: f64,
-) -> [f64; W] {
-    let mut g = [0.0; W];
-    for (i, line) in block.chunks_exact(W).enumerate() {
-        let ni = n[i];
-        dn[i] -= ni * (line[0] * x + line[1] * y);
-        for a in 0..W {
-            g[a] += line[a] * ni;
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let split = a.len() / 4 * 4;
+    for (x, y) in a[..split].chunks_exact(4).zip(b[..split].chunks_exact(4)) {
+        for r in 0..4 {
+            acc[r] += x[r] * y[r];
         }
     }
-    g
+    let mut tail = 0.0;
+    for (x, y) in a[split..].iter().zip(&b[split..]) {
+        tail += x * y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// Pair quadratures from which a build uses the thread pool.

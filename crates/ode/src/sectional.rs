@@ -199,9 +199,11 @@ impl Sectional {
             }
             _ => {
                 let sums = Self::resolve(grid, kernel, requested, scheme);
-                if sums == SumMethod::Tables && grid.len() > smolsed_kernel::MAX_BINS {
+                if matches!(sums, SumMethod::Tables | SumMethod::Scaled)
+                    && grid.len() > smolsed_kernel::MAX_BINS
+                {
                     return bad(format!(
-                        "the grid would have {} bins, more than the limit of {} for the pair tables (they grow as bins²; a fully discrete grid with a separable kernel needs none)",
+                        "the grid would have {} bins, more than the limit of {} for the pair tables (they grow as bins², the scaled ones as integer masses × cells; a fully discrete grid with a separable kernel needs none)",
                         grid.len(),
                         smolsed_kernel::MAX_BINS
                     ));
