@@ -168,7 +168,10 @@ def relative_difference(a: dict, b: dict, columns) -> float:
 
 def test_a_callable_reproduces_the_builtin_sum_kernel():
     o = dict(init="monodisperse", times=[0.5, 1.0, 2.0], rtol=1e-8)
-    builtin = smolsed.run(kernel="sum", **o)
+    # a callable has no degree of homogeneity, so it takes the full pair
+    # tables; the built-in kernel on the same tables (its default, the
+    # scaled tables, agrees to rounding but steps differently)
+    builtin = smolsed.run(kernel="sum", discrete_sums="tables", **o)
     mine = smolsed.run(kernel=lambda x, y: x + y, **o)
     assert relative_difference(mine.moments, builtin.moments, ["m0", "m1", "m2", "m3"]) <= 1e-9
     assert relative_difference(mine.distribution, builtin.distribution, ["count"]) <= 1e-9

@@ -270,8 +270,6 @@ struct Work {
     sink: [f64; 2],
 }
 
-/// Columns per target in a mixed row and before the first target.
-
 impl Scaled {
     /// Whether `grid` and `kernel` admit the scaled tables: at least one
     /// geometric cell, every cell a whole geometric cell (a cap inside a

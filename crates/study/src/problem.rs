@@ -401,8 +401,9 @@ impl KernelSetup {
 /// Why a diffsed kernel gels instantly (ν = max(α + 1/d_f, 2/d_f) > 1,
 /// Van Dongen 1987), or `None`: the one rule every engine with a kernel
 /// applies — both warn (stderr and run.json); an ODE run on a growing grid
-/// that then loses mass to ever larger clusters stops with a message naming
-/// `--max-mass`, and the Monte Carlo's finite N plays that cap's role.
+/// is refused before it starts with a message naming `--max-mass` (it could
+/// only chase its mass to ever larger clusters), and the Monte Carlo's
+/// finite N plays that cap's role.
 pub fn instant_gelation(kernel: &KernelChoice) -> Option<String> {
     let Some(&kernel @ BuiltinKernel::Diffsed { alpha, df }) = kernel.builtin() else {
         return None;

@@ -19,6 +19,17 @@ pub fn run_ode(
     progress: impl FnMut(f64, f64),
 ) -> Result<RunData> {
     let kernel: Arc<dyn Kernel> = problem.kernel.implementation()?;
+    if let Some(why) = crate::problem::instant_gelation(&problem.kernel)
+        && problem.grid.max_mass.is_none()
+    {
+        // the grid would grow after the mass without end (the mass-drift
+        // check caught it with the full tables; the scaled tables conserve
+        // mass to rounding and would step on to the largest grid allowed)
+        return Err(StudyError::Numerical(format!(
+            "{why}: on a grid without a largest mass the run would only chase its mass to ever larger clusters; nothing was written. \
+             The result depends on the largest mass allowed: give it with --max-mass M (the mass formed past M is reported as lost_mass)"
+        )));
+    }
     let solution = solve_from_init(
         problem.grid,
         kernel,
