@@ -63,6 +63,8 @@ pub(crate) struct Scaled {
     logical_pairs: usize,
     mixed_pairs: usize,
     work: std::sync::Mutex<Work>,
+    /// The full tables, made on the first Jacobian ([`Scaled::expanded`]).
+    expanded: std::sync::OnceLock<(Vec<Pair>, Vec<Birth>)>,
 }
 
 impl Clone for Scaled {
@@ -83,6 +85,7 @@ impl Clone for Scaled {
             logical_pairs: self.logical_pairs,
             mixed_pairs: self.mixed_pairs,
             work: std::sync::Mutex::new(Work::default()),
+            expanded: std::sync::OnceLock::new(),
         }
     }
 }
@@ -507,6 +510,7 @@ impl Scaled {
             mixed_coef,
             offsets,
             work: std::sync::Mutex::new(Work::default()),
+            expanded: std::sync::OnceLock::new(),
         }
     }
 
@@ -718,10 +722,16 @@ impl Scaled {
         }
     }
 
+    /// [`Scaled::expand`], made once and kept (an implicit method asks
+    /// for a Jacobian every step).
+    pub(crate) fn expanded(&self) -> &(Vec<Pair>, Vec<Birth>) {
+        self.expanded.get_or_init(|| self.expand())
+    }
+
     /// The same equations as full pair tables in the layout of
     /// [`crate::Sectional`] (targets past the top as sink births with
     /// their mass), for the Jacobian.
-    pub(crate) fn expand(&self) -> (Vec<Pair>, Vec<Birth>) {
+    fn expand(&self) -> (Vec<Pair>, Vec<Birth>) {
         let (k, m) = (self.k, self.m);
         let n = k + m;
         let mut pairs = Vec::new();

@@ -641,11 +641,10 @@ impl Sectional {
             disc.jacobian(u, jac);
             return;
         }
-        let expanded;
         let (pairs, births) = match &self.scaled {
             Some(sc) => {
-                expanded = sc.expand();
-                (&expanded.0[..], &expanded.1[..])
+                let (p, b) = sc.expanded();
+                (&p[..], &b[..])
             }
             None => (&self.pairs[..], &self.births[..]),
         };
