@@ -254,7 +254,7 @@ fn df_and_bins_per_decade_are_swept_too() {
             "--alpha",
             "0.6",
             "--df",
-            "2.2,2.4",
+            "2.6,2.8",
             "--bins-per-decade",
             "10,20",
             "--out",
@@ -275,17 +275,19 @@ fn df_and_bins_per_decade_are_swept_too() {
     assert_eq!(
         got,
         [
-            ("alpha-0.600-df-2.200-b10", "2.2", "10"),
-            ("alpha-0.600-df-2.200-b20", "2.2", "20"),
-            ("alpha-0.600-df-2.400-b10", "2.4", "10"),
-            ("alpha-0.600-df-2.400-b20", "2.4", "20"),
+            ("alpha-0.600-df-2.600-b10", "2.6", "10"),
+            ("alpha-0.600-df-2.600-b20", "2.6", "20"),
+            ("alpha-0.600-df-2.800-b10", "2.8", "10"),
+            ("alpha-0.600-df-2.800-b20", "2.8", "20"),
         ]
     );
-    // each point ran with its own d_f and grid
+    // each point ran with its own d_f and grid (both d_f keep
+    // nu = max(alpha + 1/d_f, 2/d_f) below 1: an instantly gelling point
+    // would be recorded as one that cannot run without --max-mass)
     let meta: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(tmp.path().join("map/alpha-0.600-df-2.400-b10/run.json")).unwrap(),
+        &std::fs::read_to_string(tmp.path().join("map/alpha-0.600-df-2.800-b10/run.json")).unwrap(),
     )
     .unwrap();
-    assert_eq!(meta["parameters"]["kernel"]["df"], 2.4);
+    assert_eq!(meta["parameters"]["kernel"]["df"], 2.8);
     assert_eq!(meta["parameters"]["grid"]["bins_per_decade"], 10);
 }

@@ -294,10 +294,10 @@ impl Scaled {
     }
 
     /// The tables of `grid`, a grown copy of the grid of `self` (built for
-    /// the same kernel): the integer pairs, the rows of the old cells and
-    /// the old offsets are kept (their products were already placed in the
-    /// cells past the old top, which are the new cells), only the new ones
-    /// are built.
+    /// the same kernel): the rows of the old cells and the old offsets are
+    /// kept (their products were already placed in the cells past the old
+    /// top, which are the new cells), and the integer pairs unless one of
+    /// them sent products to the old sink; only the rest is built.
     pub(crate) fn grown(&self, grid: &MassGrid, kernel: &dyn Kernel) -> Self {
         assert!(grid.n_exact() == self.k && grid.len() >= self.k + self.m);
         Self::build(grid, kernel, Some(self))
@@ -363,8 +363,12 @@ impl Scaled {
         };
         let mut int_pairs = Vec::new();
         let mut int_births = Vec::new();
-        let sink_n = n as u32;
-        let reuse = previous.filter(|old| old.int_births.iter().all(|b| b.target != sink_n));
+        // kept on growth unless some went to the old sink (they now land
+        // in the new cells)
+        let reuse = previous.filter(|old| {
+            let old_sink = (old.k + old.m) as u32;
+            old.int_births.iter().all(|b| b.target != old_sink)
+        });
         if let Some(old) = reuse {
             int_pairs.clone_from(&old.int_pairs);
             int_births.clone_from(&old.int_births);

@@ -157,21 +157,25 @@ fn grown_tables_equal_fresh_tables() {
             (Scheme::Galerkin, SumMethod::Tables),
             (Scheme::FixedPivot, SumMethod::Tables),
         ] {
-            let kern: Arc<dyn Kernel> = Arc::new(kernel);
-            let small = system(kernel, 16, 10, 200.0, None, scheme);
-            let small =
-                Sectional::with_sums(small.grid().clone(), kern.clone(), scheme, sums).unwrap();
-            let mut grid = small.grid().clone();
-            grid.grow_to(1e5);
-            let grown = small.grown(grid.clone());
-            let fresh = Sectional::with_sums(grid, kern, scheme, sums).unwrap();
-            assert_eq!(grown.sums(), sums);
-            assert_eq!(grown.n_pairs(), fresh.n_pairs());
-            let u = random_state(&fresh, &[0.2, 0.7, 0.4]);
-            let (mut a, mut b) = (vec![0.0; fresh.dim()], vec![0.0; fresh.dim()]);
-            grown.rhs(&u, &mut a);
-            fresh.rhs(&u, &mut b);
-            assert_eq!(a, b, "{kernel:?} {scheme:?}");
+            // from a top of 200, and from 25, below 2K: some products of two
+            // integer masses then lie past the small grid's top
+            for top in [200.0, 25.0] {
+                let kern: Arc<dyn Kernel> = Arc::new(kernel);
+                let small = system(kernel, 16, 10, top, None, scheme);
+                let small =
+                    Sectional::with_sums(small.grid().clone(), kern.clone(), scheme, sums).unwrap();
+                let mut grid = small.grid().clone();
+                grid.grow_to(1e5);
+                let grown = small.grown(grid.clone());
+                let fresh = Sectional::with_sums(grid, kern, scheme, sums).unwrap();
+                assert_eq!(grown.sums(), sums);
+                assert_eq!(grown.n_pairs(), fresh.n_pairs());
+                let u = random_state(&fresh, &[0.2, 0.7, 0.4]);
+                let (mut a, mut b) = (vec![0.0; fresh.dim()], vec![0.0; fresh.dim()]);
+                grown.rhs(&u, &mut a);
+                fresh.rhs(&u, &mut b);
+                assert_eq!(a, b, "{kernel:?} {scheme:?} from top {top}");
+            }
         }
     }
 }
