@@ -43,16 +43,7 @@ pub fn run_ode(
     .map_err(|e| match e {
         // what was asked for cannot be done
         e @ (OdeError::InvalidOption(_) | OdeError::NoEvolution { .. }) => usage(e.to_string()),
-        e => match crate::problem::instant_gelation(&problem.kernel) {
-            // an instantly gelling kernel sends mass off any growing grid:
-            // name the cause and the remedy, not only the symptom
-            Some(why) if problem.grid.max_mass.is_none() => StudyError::Numerical(format!(
-                "{why}, and the run lost its mass to ever larger clusters: {}; nothing was written. \
-                 The result depends on the largest mass allowed: give it with --max-mass M (the mass formed past M is reported as lost_mass)",
-                failure_point(&e)
-            )),
-            _ => StudyError::Numerical(format!("the solver failed: {e}")),
-        },
+        e => StudyError::Numerical(format!("the solver failed: {e}")),
     })?;
     let moments = moments_of(&solution);
     let distribution = distribution_of(&solution);
@@ -66,17 +57,6 @@ pub fn run_ode(
         distribution,
         particles: None,
     })
-}
-
-/// Where a run failed, without a state that no longer means anything (the
-/// s of a gelled state can be negative).
-fn failure_point(e: &OdeError) -> String {
-    match e {
-        OdeError::GridTooLarge { bins, top, t, .. } => {
-            format!("the grid grew to {bins} bins (top {top:.3e}) by t = {t:.6e}")
-        }
-        e => e.to_string(),
-    }
 }
 
 /// M0 … M3 and the mass past the top at every output.
