@@ -315,18 +315,27 @@ fn check_stop(stop: &AtomicBool) {
 /// Runs `engine` on a worker thread with the GIL released, polling Python's
 /// signal handlers every 50 ms: a `KeyboardInterrupt` sets `stop`, which the
 /// engine sees at its next progress call, and is raised once it returns.
+/// The worker wakes the waiting thread when it ends, so a short run returns
+/// at once rather than at the next poll.
 fn run_stoppable<T: Send>(
     py: Python<'_>,
     stop: &Arc<AtomicBool>,
     engine: impl FnOnce() -> Result<T, StudyError> + Send,
 ) -> PyResult<T> {
     let mut interrupt: Option<PyErr> = None;
+    let waiter = std::thread::current();
+    let done = AtomicBool::new(false);
     let result = py.detach(|| {
         std::thread::scope(|scope| {
-            let worker =
-                scope.spawn(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(engine)));
-            while !worker.is_finished() {
-                std::thread::sleep(Duration::from_millis(50));
+            let (waiter, done) = (&waiter, &done);
+            let worker = scope.spawn(move || {
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(engine));
+                done.store(true, Ordering::Release);
+                waiter.unpark();
+                r
+            });
+            while !done.load(Ordering::Acquire) {
+                std::thread::park_timeout(Duration::from_millis(50));
                 if interrupt.is_none()
                     && let Err(e) = Python::attach(|py| py.check_signals())
                 {
