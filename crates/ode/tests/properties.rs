@@ -192,17 +192,19 @@ proptest! {
     /// pair by quadrature, to rounding: every component within 1e-12 of
     /// the largest of its kind (N or S rates) and, where it is at least a
     /// millionth of that, within 1e-9 relative (measured over the 32
-    /// cases: ≤ 5.3e-14 and ≤ 1.2e-10 for the right-hand side, ≤ 3.9e-14
-    /// and ≤ 3.2e-11 for the Jacobian); the AVX2 copy of the sums gives
+    /// cases, 1–59 bins per decade and 1–59 cells: ≤ 1.3e-14 and ≤ 1.1e-11
+    /// for the right-hand side, ≤ 1.3e-14 and ≤ 3.9e-11 for the Jacobian;
+    /// with 3–29 per decade and 5–59 cells they had been 5.3e-14, 1.2e-10,
+    /// 3.9e-14, 3.2e-11); the AVX2 copy of the sums gives
     /// the portable copy's numbers bit for bit. Uncapped grids and grids capped at a cell edge, whose
     /// sink is reached through the virtual cells past the top.
     #[test]
     fn scaled_tables_equal_the_full_tables(
         kernel in kernels(),
         seed in prop::collection::vec(0.0f64..1.0, 5),
-        b in 3u64..30,
+        b in 1u64..60,
         k in 1u64..20,
-        cells in 5usize..60,
+        cells in 1usize..60,
         capped in any::<bool>(),
     ) {
         let spec0 = GridSpec { exact_below: k, bins_per_decade: b, max_mass: None };
