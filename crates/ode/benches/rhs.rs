@@ -58,6 +58,18 @@ fn rhs_and_jacobian(c: &mut Criterion) {
     group.finish();
 }
 
+/// The hybrid grid of the `hybrid_*` cases (K = 16, B per decade, to mass
+/// 10⁶) and the diffsed kernel at α = 0.55.
+fn hybrid_case(bpd: u64) -> (MassGrid, Arc<dyn Kernel>) {
+    let spec = GridSpec {
+        exact_below: 16,
+        bins_per_decade: bpd,
+        max_mass: None,
+    };
+    let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+    (MassGrid::new(spec, 1e6).unwrap(), kernel)
+}
+
 /// One right-hand side of the hybrid grid (K = 16, B bins per decade to
 /// mass 10⁶, diffsed α = 0.55) at B = 10 … 160; throughput in cell pairs.
 /// The flops per call ([`Sectional::table_flops`]) are printed, for ns per
@@ -66,13 +78,7 @@ fn hybrid_rhs(c: &mut Criterion) {
     let mut group = c.benchmark_group("hybrid_rhs");
     for bpd in [10u64, 20, 40, 80, 160] {
         for sums in [SumMethod::Scaled, SumMethod::Tables] {
-            let spec = GridSpec {
-                exact_below: 16,
-                bins_per_decade: bpd,
-                max_mass: None,
-            };
-            let grid = MassGrid::new(spec, 1e6).unwrap();
-            let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+            let (grid, kernel) = hybrid_case(bpd);
             let sys = Sectional::with_sums(grid, kernel, Scheme::Galerkin, sums).unwrap();
             let mut u = vec![0.0; sys.dim()];
             for b in 0..sys.n_bins() {
@@ -101,13 +107,7 @@ fn hybrid_rhs(c: &mut Criterion) {
     group.sample_size(10);
     for bpd in [20u64, 80] {
         for sums in [SumMethod::Scaled, SumMethod::Tables] {
-            let spec = GridSpec {
-                exact_below: 16,
-                bins_per_decade: bpd,
-                max_mass: None,
-            };
-            let grid = MassGrid::new(spec, 1e6).unwrap();
-            let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
+            let (grid, kernel) = hybrid_case(bpd);
             group.bench_with_input(BenchmarkId::new(sums.name(), bpd), &bpd, |b, _| {
                 b.iter(|| {
                     Sectional::with_sums(grid.clone(), kernel.clone(), Scheme::Galerkin, sums)

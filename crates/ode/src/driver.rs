@@ -245,17 +245,9 @@ pub fn solve_from_init(
         .max_mass
         .unwrap_or_else(|| 10.0 * (spec.exact_below as f64 + 0.5).max(init.max_mass()));
     let grid = MassGrid::new(spec, top).map_err(|e| OdeError::InvalidOption(e.to_string()))?;
-    if matches!(
-        Sectional::check_sums(&grid, kernel.as_ref(), options.sums, scheme)?,
-        SumMethod::Tables | SumMethod::Scaled
-    ) && grid.len() > smolsed_kernel::MAX_BINS
-    {
-        return Err(OdeError::InvalidOption(format!(
-            "the grid would start with {} bins, more than the limit of {} for the pair tables (lower the largest mass, the integer masses K or the bins per decade)",
-            grid.len(),
-            smolsed_kernel::MAX_BINS
-        )));
-    }
+    // the sums asked for must suit the grid (check_sums also refuses a
+    // grid past the tables' bins limit) before any state is made
+    Sectional::check_sums(&grid, kernel.as_ref(), options.sums, scheme)?;
     let u0 = initial_state(&grid, scheme, init, n0);
     solve(grid, kernel, scheme, u0, outputs, options, progress)
 }

@@ -335,23 +335,13 @@ impl Sectional {
             && Scaled::applies(&grid, self.kernel.as_ref())
         {
             let scaled = sc.grown(&grid, self.kernel.as_ref());
-            return Sectional {
-                centre: grid.bins().iter().map(|b| b.pivot).collect(),
-                half: grid.bins().iter().map(|b| 0.5 * b.width()).collect(),
-                exact: grid
-                    .bins()
-                    .iter()
-                    .map(|b| holds_a_point_mass(b, self.scheme))
-                    .collect(),
+            return Self::without_tables(
                 grid,
-                kernel: self.kernel.clone(),
-                scheme: self.scheme,
-                pairs: Vec::new(),
-                births: Vec::new(),
-                discrete: None,
-                scaled: Some(scaled),
-                limited_state: Scratch::default(),
-            };
+                self.kernel.clone(),
+                self.scheme,
+                None,
+                Some(scaled),
+            );
         }
         let sums = match self.sums() {
             SumMethod::Tables => SumMethod::Tables,
@@ -368,43 +358,19 @@ impl Sectional {
         sums: SumMethod,
         previous: Option<&Sectional>,
     ) -> Self {
+        if matches!(sums, SumMethod::Direct | SumMethod::Fft) {
+            let discrete = Discrete::new(grid.len(), kernel.as_ref(), sums == SumMethod::Fft);
+            return Self::without_tables(grid, kernel, scheme, Some(discrete), None);
+        }
+        if sums == SumMethod::Scaled {
+            let scaled = Scaled::new(&grid, kernel.as_ref());
+            return Self::without_tables(grid, kernel, scheme, None, Some(scaled));
+        }
         let bins = grid.bins();
         let n = bins.len();
         let centre: Vec<f64> = bins.iter().map(|b| b.pivot).collect();
         let half: Vec<f64> = bins.iter().map(|b| 0.5 * b.width()).collect();
         let exact: Vec<bool> = bins.iter().map(|b| holds_a_point_mass(b, scheme)).collect();
-        if matches!(sums, SumMethod::Direct | SumMethod::Fft) {
-            let discrete = Discrete::new(n, kernel.as_ref(), sums == SumMethod::Fft);
-            return Sectional {
-                grid,
-                kernel,
-                scheme,
-                centre,
-                half,
-                exact,
-                pairs: Vec::new(),
-                births: Vec::new(),
-                discrete: Some(discrete),
-                scaled: None,
-                limited_state: Scratch::default(),
-            };
-        }
-        if sums == SumMethod::Scaled {
-            let scaled = Scaled::new(&grid, kernel.as_ref());
-            return Sectional {
-                grid,
-                kernel,
-                scheme,
-                centre,
-                half,
-                exact,
-                pairs: Vec::new(),
-                births: Vec::new(),
-                discrete: None,
-                scaled: Some(scaled),
-                limited_state: Scratch::default(),
-            };
-        }
         let previous = previous.filter(|p| p.sums() == SumMethod::Tables);
         let edges = split_edges(&grid);
         // pairs are stored row by row (j, then i ≤ j): an old row is a
@@ -478,6 +444,31 @@ impl Sectional {
             births,
             discrete: None,
             scaled: None,
+            limited_state: Scratch::default(),
+        }
+    }
+
+    /// The equations on `grid` with sums that need no pair tables (the
+    /// fully discrete or the scaled ones).
+    fn without_tables(
+        grid: MassGrid,
+        kernel: Arc<dyn Kernel>,
+        scheme: Scheme,
+        discrete: Option<Discrete>,
+        scaled: Option<Scaled>,
+    ) -> Self {
+        let bins = grid.bins();
+        Sectional {
+            centre: bins.iter().map(|b| b.pivot).collect(),
+            half: bins.iter().map(|b| 0.5 * b.width()).collect(),
+            exact: bins.iter().map(|b| holds_a_point_mass(b, scheme)).collect(),
+            grid,
+            kernel,
+            scheme,
+            pairs: Vec::new(),
+            births: Vec::new(),
+            discrete,
+            scaled,
             limited_state: Scratch::default(),
         }
     }
