@@ -57,15 +57,35 @@ impl Simulation {
     /// proposals are computed ahead in parallel batches; the committed
     /// sequence, and so every later state, is that of one [`Simulation::step`]
     /// after the other.
-    pub fn run(&mut self, until: u64, stop: impl Fn(&Simulation) -> bool) -> Stop {
+    pub fn run(&mut self, until: u64, stop: impl Fn(&Simulation) -> bool + Sync) -> Stop {
         self.run_counted(until, stop, &mut BatchStats::default())
     }
 
     /// [`Simulation::run`], adding the work of its batches to `stats`.
+    ///
+    /// Called from a thread outside the rayon pool with more than one
+    /// thread, the loop moves onto a worker of the pool for its duration:
+    /// a batch computed from outside would hand the whole batch to the pool
+    /// and sleep until it is done, two thread wake-ups a batch (measured on
+    /// 10⁶ rods: 1.9·10⁶ context switches and 15 s of system time against
+    /// 5·10⁴ and 4 s from a worker).
     pub fn run_counted(
         &mut self,
         until: u64,
-        stop: impl Fn(&Simulation) -> bool,
+        stop: impl Fn(&Simulation) -> bool + Sync,
+        stats: &mut BatchStats,
+    ) -> Stop {
+        if self.threads() > 1 && rayon::current_thread_index().is_none() {
+            return rayon::scope(|_| self.run_batches(until, &stop, stats));
+        }
+        self.run_batches(until, &stop, stats)
+    }
+
+    /// The loop of [`Simulation::run_counted`] on the calling thread.
+    fn run_batches(
+        &mut self,
+        until: u64,
+        stop: &(impl Fn(&Simulation) -> bool + Sync),
         stats: &mut BatchStats,
     ) -> Stop {
         let threads = self.threads();
@@ -99,7 +119,7 @@ impl Simulation {
             stats.batches += 1;
             stats.computed += b as u64;
             stats.trials += ahead.iter().filter(|o| o.0.accepted).count() as u64;
-            if let Some(end) = self.commit_batch(n0, &mut ahead, &stop, stats) {
+            if let Some(end) = self.commit_batch(n0, &mut ahead, stop, stats) {
                 return end;
             }
         }

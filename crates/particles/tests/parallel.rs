@@ -134,3 +134,33 @@ fn a_run_ends_when_no_pair_can_approach() {
         });
     }
 }
+
+/// Called from a thread outside any pool with 2 threads set (as a one-run
+/// ensemble calls it: rayon runs a one-item parallel loop on the caller),
+/// the loop moves onto a worker of the global pool, and commits the run of
+/// one thread.
+#[test]
+fn a_run_called_from_outside_the_pool_runs_on_a_worker() {
+    let one = on_threads(1, || {
+        let mut sim = system(Monomer::Rods, 20_000, 0.6);
+        sim.run(50_000, |_| false);
+        bytes(&sim)
+    });
+    assert!(rayon::current_thread_index().is_none());
+    let mut sim = system(Monomer::Rods, 20_000, 0.6);
+    sim.set_threads(2);
+    let on_worker = std::sync::atomic::AtomicBool::new(true);
+    let mut stats = BatchStats::default();
+    sim.run_counted(
+        50_000,
+        |_| {
+            let here = rayon::current_thread_index().is_some();
+            on_worker.fetch_and(here, std::sync::atomic::Ordering::Relaxed);
+            false
+        },
+        &mut stats,
+    );
+    assert!(stats.batches * 2 < stats.committed, "{stats:?}");
+    assert!(on_worker.into_inner(), "a stop test ran outside the pool");
+    assert!(bytes(&sim) == one, "the state differs from one thread's");
+}
