@@ -100,7 +100,9 @@ fn a_physical_run_is_its_dimensionless_twin_with_si_beside() {
         ];
         b.extend_from_slice(extra);
         b.extend_from_slice(&CLOUD);
-        ok(&smolsed(tmp.path(), &b));
+        let run = smolsed(tmp.path(), &b);
+        ok(&run);
+        let said = String::from_utf8_lossy(&run.stdout).to_string();
         let (p, c) = (tmp.path().join(&plain), tmp.path().join(&cloud));
         assert!(
             std::fs::read(p.join("distribution.csv")).unwrap()
@@ -132,7 +134,17 @@ fn a_physical_run_is_its_dimensionless_twin_with_si_beside() {
                 (b / (a * time_s) - 1.0).abs() < 1e-12,
                 "{engine}: t_s {b} against t {a}"
             );
+            // the terminal's table gives each output's time in seconds too
+            assert!(
+                said.contains(&format!("{b:.2} ")),
+                "{engine}: t_s {b:.2} not in\n{said}"
+            );
         }
+        assert!(
+            said.contains("t [s]") && said.contains(&format!("time {time_s:.4e} s")),
+            "{engine}: no physical units in\n{said}"
+        );
+        assert!(!said.contains("NaN"), "{engine}: {said}");
         let n_m3 = column(&c.join("bulk.csv"), "n_m3");
         let iwc = column(&c.join("bulk.csv"), "iwc_kg_m3");
         let m0 = column(&c.join("moments.csv"), "m0");
@@ -728,5 +740,38 @@ fn a_start_from_a_file_is_the_named_start_it_describes() {
             ),
             (&["--init-file", "points.csv", "--n0", "2"], "n0"),
         ],
+    );
+}
+
+/// A crossover particle run names its law on the terminal (the monomer's
+/// Best number and the drag curve of run.json), never "alpha = NaN".
+#[test]
+fn a_crossover_particle_run_says_its_law() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &[
+            "particles",
+            "--fall-speed",
+            "crossover",
+            "--best-number",
+            "10",
+            "--drag",
+            "hw10",
+            "--monomers",
+            "5000",
+            "--runs",
+            "1",
+            "--s-values",
+            "5",
+            "--out",
+            "p",
+        ],
+    );
+    ok(&o);
+    let said = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        said.contains("crossover fall speed (X1 = 1.0000e1, drag hw10)") && !said.contains("NaN"),
+        "{said}"
     );
 }

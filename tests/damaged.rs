@@ -297,17 +297,43 @@ fn an_edited_scan_summary_is_not_drawn() {
 }
 
 /// An output directory that cannot be made is refused before anything is
-/// computed, with exit 2.
+/// computed, with exit 2: a run's, a scan's, and validate's two roots.
 #[test]
 fn an_output_under_a_file_is_refused_before_the_run() {
     let tmp = tempfile::tempdir().unwrap();
     std::fs::write(tmp.path().join("afile"), "x").unwrap();
-    let o = smolsed(tmp.path(), &["run", "--out", "afile/sub"]);
-    assert_one_line_refusal(&o, "is not a directory", &"afile/sub");
-    assert!(
-        String::from_utf8_lossy(&o.stdout).is_empty(),
-        "it computed first"
-    );
+    let cases: [(&[&str], &str); 4] = [
+        (&["run", "--out", "afile/sub"], "is not a directory"),
+        (
+            &[
+                "scan",
+                "--alpha",
+                "0.55,0.6",
+                "--s-values",
+                "20",
+                "--out",
+                "afile/sub",
+            ],
+            "is not a directory",
+        ),
+        (
+            &["validate", "exact", "--quick", "--out", "afile/sub"],
+            "--out afile/sub: cannot be used as a directory",
+        ),
+        (
+            &["validate", "exact", "--quick", "--work", "afile/sub"],
+            "--work afile/sub: cannot be used as a directory",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = smolsed(tmp.path(), args);
+        // one line on stderr: no progress or heading before the refusal
+        assert_one_line_refusal(&o, needle, &args);
+        assert!(
+            String::from_utf8_lossy(&o.stdout).is_empty(),
+            "{args:?}: it computed first"
+        );
+    }
 }
 
 /// The unit of time of docs/formats.md: the kernel engines integrate dn/dt with the

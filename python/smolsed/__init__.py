@@ -83,11 +83,16 @@ _NOTES = {
         "returning K at each pair (masses in monomer units); it must be "
         "symmetric and non-negative, which is checked at every point "
         "evaluated (a violation raises ``ValueError`` naming the point). "
-        "The ODE calls it once per table build, on the full pair tables "
-        "(the built-in kernels use the scaled tables, several times "
-        "faster to build on fine grids); the Monte Carlo per new mass "
-        "pair, cached, with the library's numerical majorant checked at "
-        "every proposal."
+        "The ODE calls it once per table build, on the full pair tables, "
+        "where the built-in kernels use the scaled tables of a homogeneous "
+        "kernel: it costs about 10× a built-in's run on fine grids (the "
+        "sum kernel at 200 bins per decade: 36 s against 3.6 s, 17.6 s of "
+        "it the table build). The Monte Carlo calls it per new mass pair, "
+        "cached, with the library's numerical majorant checked at every "
+        "proposal; a callable whose degree of homogeneity, sampled at "
+        "large masses, exceeds 1 (a gelling kernel, such as x*y) stops "
+        "with ``SolverError`` naming the time once one cluster holds 10% "
+        "of the mass beside a sol of small ones."
     ),
     "runs": "The tables are the means over runs, with standard errors in the ``_se`` columns.",
     "init": (

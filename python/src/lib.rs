@@ -345,6 +345,11 @@ fn to_json(value: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
         let path = value.py().import("os")?.call_method1("fspath", (value,))?;
         return Ok(Value::String(path.extract()?));
     }
+    // a numpy array of one or more dimensions is its list (before the
+    // integer test: an array has `__index__`, which fails unless 0-d)
+    if value.hasattr("ndim")? && value.getattr("ndim")?.extract::<usize>().unwrap_or(0) > 0 {
+        return to_json(&value.call_method0("tolist")?);
+    }
     let is_int = value.is_instance_of::<PyInt>() || value.hasattr("__index__")?;
     if is_int && !value.is_instance_of::<PyFloat>() {
         if let Ok(i) = value.extract::<i64>() {

@@ -486,6 +486,20 @@ def test_bools_and_nested_lists_are_not_numbers(call):
         call()
 
 
+def test_numpy_arrays_are_the_lists_they_hold():
+    # a 1-D array is its list, the same run as the list (equal moments); a
+    # 2-D array or an array where one number is meant names the option
+    listed = smolsed.run(s_values=[20, 50]).moments
+    for arr in (np.array([20.0, 50.0]), np.array([20, 50])):
+        got = smolsed.run(s_values=arr).moments
+        assert np.array_equal(got["t"], listed["t"]) and np.array_equal(got["m0"], listed["m0"])
+    with pytest.raises(TypeError, match="s_values must be a list of numbers"):
+        smolsed.run(s_values=np.array([[20.0], [50.0]]))
+    with pytest.raises(TypeError, match="alpha must be a number"):
+        smolsed.run(alpha=np.array([0.6]), s_values=[20])
+    assert smolsed.run(alpha=np.array(0.6), s_values=[20]).moments["s"][0] == 20.0
+
+
 def test_a_non_whole_mass_in_the_exact_region_is_refused():
     with pytest.raises(ValueError, match="whole masses"):
         smolsed.run(init=([1.3, 2], [0.5, 0.5]), times=[1e-9])

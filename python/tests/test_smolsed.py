@@ -244,6 +244,31 @@ def test_a_callable_kernel_drives_the_monte_carlo():
     assert abs(c["acceptance_ratio"] - p) <= 5 * math.sqrt(p * (1 - p) / c["proposals"])
 
 
+def test_a_callable_sum_kernel_in_the_monte_carlo_meets_the_exact_moments():
+    # K = x + y from a monodisperse start: M0 = e^-t, M2 = e^2t (M1 = 1), at
+    # 4 standard errors; a kernel that uses its arguments, so a Monte Carlo
+    # handing it wrong masses would miss
+    r = smolsed.mc(kernel=lambda x, y: x + y, init="monodisperse", times=[0.5, 1.0],
+                   particles=20000, runs=4, seed=5)
+    m = r.moments
+    t = np.asarray(m["t"])
+    assert np.all(np.abs(m["m0"] - np.exp(-t)) <= 4 * m["m0_se"])
+    assert np.all(np.abs(m["m2"] - np.exp(2 * t)) <= 4 * m["m2_se"])
+
+
+def test_a_gelling_callable_in_the_monte_carlo_stops_at_its_gel():
+    # K = xy gels at t = 1 (the built-in is refused past it before it starts);
+    # the callable's degree 2 is sampled and the run stops once one cluster
+    # holds 10% of the mass beside a sol of small clusters, shortly after t = 1
+    with pytest.raises(smolsed.SolverError, match=r"gels: by t = 1\.[01]"):
+        smolsed.mc(kernel=lambda x, y: x * y, init="monodisperse", times=[0.5, 3.0],
+                   particles=20000, runs=2, seed=5)
+    # and below the gel time it runs
+    r = smolsed.mc(kernel=lambda x, y: x * y, init="monodisperse", times=[0.5],
+                   particles=20000, runs=2, seed=5)
+    assert abs(r.moments["m2"][0] - 2.0) <= 4 * r.moments["m2_se"][0]
+
+
 def test_a_scalar_returning_callable_is_broadcast():
     r = smolsed.run(kernel=lambda x, y: 1.0, init="monodisperse", times=[1.0])
     assert math.isclose(r.moments["m0"][0], 1 / 1.5, rel_tol=1e-6)

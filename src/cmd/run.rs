@@ -80,6 +80,31 @@ pub fn run(args: RunArgs) -> Result<(), StudyError> {
     Ok(())
 }
 
+/// A physical run's units on one line (run.json's `units`), nothing for a
+/// dimensionless run.
+fn print_units(units: Option<&smolsed_cloud::Units>) {
+    if let Some(u) = units {
+        println!(
+            "physical units: time {:.4e} s, mass {:.4e} kg, length {:.4e} m, number {:.4e} m^-3, speed {:.4e} m/s; monomer Best number X1 = {:.4e}",
+            u.time_s, u.mass_kg, u.length_m, u.number_per_m3, u.speed_m_per_s, u.best_number
+        );
+    }
+}
+
+/// The heading of the time-in-seconds column of a physical run.
+fn seconds_head(m: &smolsed_study::run_dir::Moments) -> String {
+    m.t_s
+        .as_ref()
+        .map_or(String::new(), |_| format!("{:>12} ", "t [s]"))
+}
+
+/// Output `k`'s time in seconds, for a physical run.
+fn seconds_cell(m: &smolsed_study::run_dir::Moments, k: usize) -> String {
+    m.t_s
+        .as_ref()
+        .map_or(String::new(), |t| format!("{:>12.2} ", t[k]))
+}
+
 fn print_ode(dir: &Path, p: &OdeProblem, data: &RunData) {
     let EngineMeta::Ode(meta) = &data.meta.engine else {
         return;
@@ -94,15 +119,24 @@ fn print_ode(dir: &Path, p: &OdeProblem, data: &RunData) {
         "smolsed run: {kernel}, {:?} start, n0 = {}",
         p.setup.init, p.setup.n0
     );
+    print_units(meta.units.as_ref());
     println!(
         "grid: {} exact bins + {} per decade, {} bins at the end (top {:.3e})",
         p.setup.grid.exact_below, p.setup.grid.bins_per_decade, meta.grid.final_bins, meta.grid.top
     );
-    println!("{:>14} {:>14} {:>14} {:>14}", "t", "s", "M0", "M2");
     let m = &data.moments;
+    println!(
+        "{}{:>14} {:>14} {:>14} {:>14}",
+        seconds_head(m),
+        "t",
+        "s",
+        "M0",
+        "M2"
+    );
     for k in 0..m.len() {
         println!(
-            "{:>14.6} {:>14.6} {:>14.6e} {:>14.6e}",
+            "{}{:>14.6} {:>14.6} {:>14.6e} {:>14.6e}",
+            seconds_cell(m, k),
             m.t[k],
             m.m2[k] / m.m1[k],
             m.m0[k],
@@ -160,13 +194,19 @@ pub fn mc(args: McArgs) -> Result<(), StudyError> {
         "smolsed mc: {}, {:?} start, {} particles × {} runs, seed {}",
         meta.kernel.name, problem.setup.init, problem.particles, problem.runs, problem.seed
     );
-    println!("{:>14} {:>22} {:>22}", "t", "s", "M0");
+    print_units(meta.units.as_ref());
     let m = &data.moments;
+    println!("{}{:>14} {:>22} {:>22}", seconds_head(m), "t", "s", "M0");
     let se = m.se.as_ref().expect("an ensemble has standard errors");
     for k in 0..m.len() {
         println!(
-            "{:>14.6} {:>14.6} ± {:<7.1e} {:>12.6e} ± {:<7.1e}",
-            m.t[k], m.s[k], se.s[k], m.m0[k], se.m0[k]
+            "{}{:>14.6} {:>14.6} ± {:<7.1e} {:>12.6e} ± {:<7.1e}",
+            seconds_cell(m, k),
+            m.t[k],
+            m.s[k],
+            se.s[k],
+            m.m0[k],
+            se.m0[k]
         );
     }
     let c = &meta.counters;
@@ -325,14 +365,34 @@ fn print_particles(dir: &Path, data: &RunData) {
         return;
     };
     let p = &meta.parameters;
+    let law = match &p.crossover {
+        Some(smolsed_kernel::FallSpeed::Crossover { best_number, drag }) => format!(
+            "crossover fall speed (X1 = {best_number:.4e}, drag {})",
+            drag.name()
+        ),
+        _ => format!("alpha = {}", p.alpha),
+    };
     println!(
-        "smolsed particles: alpha = {}, {} {:?} × {} runs, seed {}",
-        p.alpha, p.monomers, p.monomer, p.runs, p.seed
+        "smolsed particles: {law}, {} {:?} × {} runs, seed {}",
+        p.monomers, p.monomer, p.runs, p.seed
     );
-    println!("{:>12} {:>12} {:>14}", "t", "s", "clusters/V");
+    print_units(meta.units.as_ref());
     let m = &data.moments;
+    println!(
+        "{}{:>12} {:>12} {:>14}",
+        seconds_head(m),
+        "t",
+        "s",
+        "clusters/V"
+    );
     for k in 0..m.len() {
-        println!("{:>12.5} {:>12.3} {:>14.6e}", m.t[k], m.s[k], m.m0[k]);
+        println!(
+            "{}{:>12.5} {:>12.3} {:>14.6e}",
+            seconds_cell(m, k),
+            m.t[k],
+            m.s[k],
+            m.m0[k]
+        );
     }
     let c = &meta.counters;
     println!(

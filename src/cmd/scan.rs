@@ -4,7 +4,7 @@ use crate::args::{EngineOptions, ScanPoint};
 use crate::cmd::analyze::parse_window;
 use crate::progress::spinner;
 use clap::Args;
-use smolsed_study::scan::{Axes, Engine, Scan, ScanControl, merge as merge_shards, run_scan};
+use smolsed_study::scan::{Axes, Engine, Scan, ScanControl, merge as merge_shards, open, run_scan};
 use smolsed_study::{StudyError, Windows, usage};
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -189,6 +189,9 @@ fn point_spinners() -> Mutex<HashMap<String, indicatif::ProgressBar>> {
 /// Runs a scan (or one shard of it).
 pub fn scan(args: ScanArgs) -> Result<(), StudyError> {
     let scan = args.scan()?;
+    // the output directory refused (or the scan's record made) before the
+    // first line of progress
+    open(&scan, &args.out)?;
     let mine = scan.mine().len();
     eprintln!(
         "smolsed scan: {} engine, {mine} of {} points{}",

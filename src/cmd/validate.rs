@@ -28,6 +28,24 @@ pub struct ValidateArgs {
     pub strict: bool,
 }
 
+/// Makes the root `dir` of `flag` (or finds it) and checks that it takes
+/// a new file, before any case runs: a root that cannot be written is a
+/// usage error of one line (exit 2), not a failure found after the first
+/// case has computed.
+fn usable_root(dir: &std::path::Path, flag: &str) -> Result<(), StudyError> {
+    let bad = |e: std::io::Error| {
+        smolsed_study::usage(format!(
+            "{flag} {}: cannot be used as a directory: {e}",
+            dir.display()
+        ))
+    };
+    std::fs::create_dir_all(dir).map_err(bad)?;
+    let probe = dir.join(format!(".smolsed-probe-{}", std::process::id()));
+    std::fs::File::create(&probe).map_err(bad)?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 /// Runs one case, several or all of them.
 pub fn validate(args: ValidateArgs) -> Result<(), StudyError> {
     let suffix = if args.quick { "-quick" } else { "" };
@@ -40,6 +58,9 @@ pub fn validate(args: ValidateArgs) -> Result<(), StudyError> {
             .work
             .unwrap_or_else(|| PathBuf::from(format!("validation/work{suffix}"))),
     };
+    for (root, flag) in [(&opts.results, "--out"), (&opts.work, "--work")] {
+        usable_root(root, flag)?;
+    }
     eprintln!(
         "validate {}{}",
         args.name,

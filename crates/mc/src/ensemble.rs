@@ -34,6 +34,30 @@ pub struct EnsembleOptions {
     pub n0: f64,
     /// A run stops when fewer clusters remain.
     pub min_clusters: usize,
+    /// Whether a run errors when the system gels ([`Process::check_gelation`]):
+    /// for kernels whose gelation the caller cannot rule out or refuse in
+    /// advance (a user's kernel of degree above 1, [`sampled_degree`]).
+    pub gel_check: bool,
+}
+
+/// The smallest local degree of homogeneity log₂[K(2x, 2y)/K(x, y)] of a
+/// kernel at large masses (x ∈ {100, 1000}, y/x ∈ {1, 3, 10}); `None`
+/// where the kernel vanishes or is not finite there. A kernel whose degree
+/// exceeds 1 gels at a finite time (Van Dongen & Ernst 1985; in a finite
+/// system Jeon 1998): K = xy gives 2, x + y and the paper's kernel at
+/// α ≤ ⅔ give at most 1.
+pub fn sampled_degree(kernel: &dyn smolsed_kernel::Kernel) -> Option<f64> {
+    let mut least = f64::INFINITY;
+    for x in [100.0, 1000.0] {
+        for q in [1.0, 3.0, 10.0] {
+            let (k1, k2) = (kernel.rate(x, q * x), kernel.rate(2.0 * x, 2.0 * q * x));
+            if !(k1 > 0.0 && k2 > 0.0 && k1.is_finite() && k2.is_finite()) {
+                continue;
+            }
+            least = least.min((k2 / k1).log2());
+        }
+    }
+    least.is_finite().then_some(least)
 }
 
 /// Mean and standard error over the runs at one output.
@@ -65,14 +89,45 @@ pub struct Ensemble {
 /// One run's outputs, why it ended, and its counters.
 type RunResult = (Vec<RunOutput>, StopReason, Counters);
 
+/// Mean and standard error of the mean, computed on the values divided by
+/// the largest |value| and scaled back, so that neither the sum nor the
+/// squares overflow or underflow at any representable scale (n0 = 10^±300
+/// gives moments near 10^±300).
 fn mean_se(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     let n = values.clone().count() as f64;
-    let mean = values.clone().sum::<f64>() / n;
-    if n < 2.0 {
-        return (mean, f64::NAN);
+    let scale = values.clone().fold(0.0f64, |a, v| a.max(v.abs()));
+    if !(scale > 0.0 && scale.is_finite()) {
+        let mean = values.clone().sum::<f64>() / n;
+        return (mean, if n < 2.0 { f64::NAN } else { 0.0 * mean });
     }
-    let var = values.map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    (mean, (var / n).sqrt())
+    let mean = values.clone().map(|v| v / scale).sum::<f64>() / n;
+    if n < 2.0 {
+        return (mean * scale, f64::NAN);
+    }
+    let var = values.map(|v| (v / scale - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean * scale, (var / n).sqrt() * scale)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mean_se;
+
+    /// At unit scale the textbook mean and standard error (values 1, 2, 4:
+    /// mean 7/3, sample variance 7/3, SE √(7/9)); at 10^±300 the same times
+    /// the scale, where the squares alone would overflow or vanish.
+    #[test]
+    fn the_standard_error_holds_at_any_scale() {
+        let base = [1.0, 2.0, 4.0];
+        let (m, se) = mean_se(base.iter().copied());
+        assert!((m - 7.0 / 3.0).abs() < 1e-15 && (se - (7.0f64 / 9.0).sqrt()).abs() < 1e-15);
+        for scale in [1e300, 1e-300, 1e-310] {
+            let (ms, ses) = mean_se(base.iter().map(|v| v * scale));
+            assert!((ms / scale / m - 1.0).abs() < 1e-12, "{scale}: mean {ms}");
+            assert!((ses / scale / se - 1.0).abs() < 1e-12, "{scale}: se {ses}");
+        }
+        assert_eq!(mean_se([0.0, 0.0].into_iter()), (0.0, 0.0));
+        assert!(mean_se([5.0].into_iter()).1.is_nan());
+    }
 }
 
 /// Mean and standard error over runs of every output that all runs
@@ -138,6 +193,7 @@ pub fn run_ensemble(
                 rng.jump();
             }
             let mut p = Process::new(kernel.clone(), &masses, volume, rng);
+            p.check_gelation(options.gel_check);
             let (out, reason) = p.run(outputs, grid, options.min_clusters, |p| progress(r, p))?;
             Ok((out, reason, p.counters()))
         })

@@ -14,6 +14,19 @@ pub enum McError {
         value: f64,
         bound: f64,
     },
+    /// One cluster separated from the rest, holding a finite share of the
+    /// mass (a gel: the mean-field moments M2 and above diverge at a finite
+    /// time, and the finite system's largest cluster takes the excess).
+    #[error(
+        "the kernel gels: by t = {t:.6} one cluster holds {share:.1}% of the mass (mass {largest}, against a weight-average s = {sol_s:.4e} of the rest), before the output {target}; the mean-field moments diverge at a finite time there (as for K = xy at t = 1/n0), so the outputs past it describe the finite system's gel, not the rate equations: ask for earlier outputs"
+    )]
+    Gelation {
+        t: f64,
+        share: f64,
+        largest: u64,
+        sol_s: f64,
+        target: f64,
+    },
     /// Invalid settings.
     #[error("{0}")]
     Invalid(String),

@@ -23,6 +23,8 @@ mod error;
 mod process;
 
 pub use classes::MassClasses;
-pub use ensemble::{Ensemble, EnsembleOptions, OutputStats, StopReason, run_ensemble, summarise};
+pub use ensemble::{
+    Ensemble, EnsembleOptions, OutputStats, StopReason, run_ensemble, sampled_degree, summarise,
+};
 pub use error::McError;
-pub use process::{Counters, Process, RunOutput};
+pub use process::{Counters, GEL_MIN_SOL, GEL_SEPARATION, GEL_SHARE, Process, RunOutput};

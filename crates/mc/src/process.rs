@@ -29,6 +29,19 @@ pub struct RunOutput {
     pub counts: Vec<f64>,
 }
 
+/// The share of the total mass past which one cluster may be a gel
+/// ([`Process::run`]'s check).
+pub const GEL_SHARE: f64 = 0.1;
+
+/// How many times the weight-average mass of the other clusters the largest
+/// must be to count as a gel ([`Process::run`]'s check).
+pub const GEL_SEPARATION: f64 = 10.0;
+
+/// The fewest other clusters (the sol) beside a gel ([`Process::run`]'s
+/// check): with fewer, one cluster holding much of the mass is the end of
+/// any finite system, gel or not.
+pub const GEL_MIN_SOL: usize = 1000;
+
 /// One Marcus–Lushnikov system: clusters by mass class, the majorants and
 /// their row sums, time and counters.
 pub struct Process {
@@ -49,6 +62,8 @@ pub struct Process {
     counters: Counters,
     /// The majorant total rate computed by the last `next_proposal_time`.
     rate: f64,
+    /// Whether [`Process::run`] errors when the system gels.
+    gel_check: bool,
 }
 
 impl std::fmt::Debug for Process {
@@ -102,6 +117,7 @@ impl Process {
             rng,
             counters: Counters::default(),
             rate: 0.0,
+            gel_check: false,
         };
         p.recompute_rows();
         p
@@ -320,8 +336,55 @@ impl Process {
         }
     }
 
+    /// Makes [`Process::run`] error when the system gels (off by default:
+    /// the built-in kernels are refused past their gel time, or warned
+    /// about, before a run starts).
+    pub fn check_gelation(&mut self, on: bool) {
+        self.gel_check = on;
+    }
+
+    /// Errors once the system has gelled: the largest cluster holds more
+    /// than [`GEL_SHARE`] of the mass, is more than [`GEL_SEPARATION`] times
+    /// the weight-average mass s' of the others, and they number at least
+    /// [`GEL_MIN_SOL`]. Without a gel the separation stays far below: the
+    /// largest of n clusters of a scaling distribution is about ln n times
+    /// the mean (measured on the constant and sum kernels from 5000
+    /// monomers down to 100 clusters, 20 runs each: at most 3–4 s', see
+    /// the mc crate's process tests). O(1) until M2 passes `GEL_SHARE²` M1²,
+    /// then one scan of the top class (≤ 2/`GEL_SHARE`² members).
+    fn check_gel(&self, target: f64) -> Result<(), McError> {
+        if self.mass2 < GEL_SHARE * GEL_SHARE * self.mass * self.mass {
+            return Ok(());
+        }
+        let largest = self.members[self.top_class]
+            .iter()
+            .copied()
+            .max()
+            .unwrap_or(0);
+        let m = largest as f64;
+        let rest = self.mass - m;
+        let sol_s = if rest > 0.0 {
+            (self.mass2 - m * m) / rest
+        } else {
+            0.0
+        };
+        let sol = self.clusters - 1;
+        if sol >= GEL_MIN_SOL && m > GEL_SHARE * self.mass && m > GEL_SEPARATION * sol_s {
+            return Err(McError::Gelation {
+                t: self.t,
+                share: 100.0 * m / self.mass,
+                largest,
+                sol_s,
+                target,
+            });
+        }
+        Ok(())
+    }
+
     /// Runs to every output in `outputs`, or until fewer than
-    /// `min_clusters` clusters remain, or no pair can merge.
+    /// `min_clusters` clusters remain, or no pair can merge; with
+    /// [`Process::check_gelation`] an error when the system gels before the
+    /// last output ([`McError::Gelation`]).
     pub fn run(
         &mut self,
         outputs: &Outputs,
@@ -366,6 +429,9 @@ impl Process {
                 }
             }
             let merged = self.attempt(t_new)?;
+            if merged && self.gel_check {
+                self.check_gel(targets[next])?;
+            }
             if !by_time && merged {
                 while next < targets.len() && self.s() >= targets[next] {
                     out.push(self.snapshot(self.t, grid));

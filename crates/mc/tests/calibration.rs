@@ -73,6 +73,7 @@ fn ensembles(
                     seed: 1000 + e as u64,
                     n0: 1.0,
                     min_clusters: 10,
+                    gel_check: false,
                 },
                 &|_, _| {},
             )

@@ -25,6 +25,7 @@ fn options(particles: usize, runs: usize, seed: u64) -> EnsembleOptions {
         seed,
         n0: 1.0,
         min_clusters: 100,
+        gel_check: false,
     }
 }
 

@@ -7,7 +7,7 @@
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid, Outputs};
-use smolsed_mc::{Process, StopReason};
+use smolsed_mc::{McError, Process, StopReason};
 use std::sync::Arc;
 
 fn grid() -> MassGrid {
@@ -93,4 +93,132 @@ fn constant_kernel_accepts_every_proposal_and_progress_is_periodic() {
     assert_eq!(out[0].clusters as u64, n as u64 - c.events);
     assert_eq!(calls, c.proposals / 65_536);
     assert!(calls >= 1);
+}
+
+/// The largest cluster over the weight-average mass s' of the others, and
+/// the largest's share of the mass.
+fn separation(p: &Process) -> (f64, f64) {
+    let masses: Vec<f64> = p.masses().map(|m| m as f64).collect();
+    let largest = masses.iter().copied().fold(0.0, f64::max);
+    let (m1, m2) = masses
+        .iter()
+        .fold((0.0, 0.0), |(a, b), m| (a + m, b + m * m));
+    let rest = (m2 - largest * largest) / (m1 - largest);
+    (largest / rest, largest / m1)
+}
+
+/// K = xy gels at t = 1/n0 = 1 (Ziff & Stell 1980: the gel's share g
+/// solves g = 1 − e^{−t g}, 0.18 at t = 1.1, 0.58 at t = 1.5): asked for
+/// t = 3, a run of 20 000 monomers stops with the gel error a little after
+/// t = 1, where one cluster holds more than 10% of the mass, and reports the
+/// numbers that make it a gel.
+#[test]
+fn a_gelling_kernel_stops_with_the_time_of_the_gel() {
+    let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::Product);
+    for seed in 1..=3 {
+        let rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut p = Process::new(kernel.clone(), &vec![1; 20_000], 20_000.0, rng);
+        p.check_gelation(true);
+        let err = p
+            .run(&Outputs::Times(vec![0.5, 3.0]), &grid(), 0, |_| {})
+            .unwrap_err();
+        let McError::Gelation {
+            t,
+            share,
+            largest,
+            sol_s,
+            target,
+        } = err
+        else {
+            panic!("not a gel error: {err}");
+        };
+        eprintln!("seed {seed}: t {t:.4}, share {share:.2}%, largest {largest}, s' {sol_s:.2}");
+        // g(t) > 0.1 needs t > −ln(0.9)/0.1 = 1.054; fluctuations of a
+        // system of 20 000 shift it by a few hundredths
+        assert!(t > 1.0 && t < 1.15, "t = {t}");
+        assert!(share > 10.0 && largest > 2000 && sol_s * 10.0 < largest as f64);
+        assert_eq!(target, 3.0);
+        assert!(err_message_names_the_time(&McError::Gelation {
+            t,
+            share,
+            largest,
+            sol_s,
+            target
+        }));
+    }
+}
+
+fn err_message_names_the_time(e: &McError) -> bool {
+    let text = e.to_string();
+    text.contains("gels") && text.contains("by t = 1.")
+}
+
+/// Without a gel the check never fires: the constant kernel runs from
+/// 20 000 monomers down to 30 clusters (s-values far past any output a
+/// user would ask), and while at least 1000 remain no state comes within
+/// half of both gel thresholds at once (the smaller of share / GEL_SHARE
+/// and separation / GEL_SEPARATION, the worst of 20 runs, printed: 0.11).
+/// The sum kernel, of degree 1, is not checked ([`sampled_degree`]): its
+/// heavy tail gives one cluster 10% of the mass beside 1000 others in a
+/// system of 20 000 (one run in 20 at t = 2.84), a finite-size effect and
+/// no gel.
+#[test]
+fn a_kernel_that_does_not_gel_runs_down_to_few_clusters() {
+    let kernels: [(&str, Arc<dyn Kernel>); 1] = [("constant", Arc::new(BuiltinKernel::Constant))];
+    for (name, kernel) in kernels {
+        let (mut worst, mut share_max): (f64, f64) = (0.0, 0.0);
+        for seed in 1..=20 {
+            let rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let mut p = Process::new(kernel.clone(), &vec![1; 20_000], 20_000.0, rng);
+            p.check_gelation(true);
+            // the run's own check, to its stop at 30 clusters
+            let (_, stop) = p
+                .run(&Outputs::SValues(vec![1e9]), &grid(), 30, |_| {})
+                .unwrap_or_else(|e| panic!("{name}, seed {seed}: {e}"));
+            assert_eq!(stop, StopReason::TooFewClusters);
+            // and the separation measured along a second run
+            let rng = Xoshiro256PlusPlus::seed_from_u64(100 + seed);
+            let mut p = Process::new(kernel.clone(), &vec![1; 20_000], 20_000.0, rng);
+            while p.clusters() > smolsed_mc::GEL_MIN_SOL {
+                let t = p.next_proposal_time().unwrap();
+                if p.attempt(t).unwrap() {
+                    // how near both conditions of a gel come at once
+                    let (ratio, share) = separation(&p);
+                    let score =
+                        (ratio / smolsed_mc::GEL_SEPARATION).min(share / smolsed_mc::GEL_SHARE);
+                    if score > worst {
+                        (worst, share_max) = (score, share);
+                    }
+                }
+            }
+        }
+        eprintln!("{name}: nearest to a gel {worst:.3} of the thresholds (share {share_max:.4})");
+        assert!(worst > 0.01 && worst < 0.5, "{name}: {worst}");
+    }
+}
+
+/// The degrees of the kernels whose degree is known: xy 2, x + y 1, 1 0,
+/// and the paper's kernel α + 1/d_f (0.6 + 1/2.5 = 1 at α = 0.6, d_f 2.5;
+/// its sampled value is the smallest over pairs, all equal for a
+/// homogeneous kernel).
+#[test]
+fn sampled_degrees_are_the_kernels_degrees() {
+    use smolsed_mc::sampled_degree;
+    let cases: [(BuiltinKernel, f64); 4] = [
+        (BuiltinKernel::Product, 2.0),
+        (BuiltinKernel::Sum, 1.0),
+        (BuiltinKernel::Constant, 0.0),
+        (
+            BuiltinKernel::diffsed(0.55, Some(2.2)).unwrap(),
+            0.55 + 1.0 / 2.2,
+        ),
+    ];
+    for (k, degree) in cases {
+        let got = sampled_degree(&k).unwrap();
+        assert!(
+            (got - degree).abs() < 1e-12,
+            "{}: {got} against {degree}",
+            k.name()
+        );
+    }
 }

@@ -29,9 +29,17 @@ pub fn run_mc(
         seed: problem.seed,
         n0: setup.n0,
         min_clusters: problem.min_clusters,
+        gel_check: false,
     };
     let grid = MassGrid::new(setup.grid, problem.total_mass())?;
     let kernel: Arc<dyn Kernel> = setup.kernel.implementation()?;
+    // a user's kernel is checked for a gel as the built-ins are refused
+    // past theirs (the product kernel's t = 1/n0) before they start
+    let options = EnsembleOptions {
+        gel_check: matches!(setup.kernel, crate::run_dir::KernelChoice::User(_))
+            && smolsed_mc::sampled_degree(kernel.as_ref()).is_some_and(|d| d > 1.0 + 1e-9),
+        ..options
+    };
     let ensemble = run_ensemble(
         kernel,
         &problem.components(),
