@@ -367,3 +367,56 @@ fn close_approaches_come_at_the_rate_of_paper_eq_1() {
         "{approaches} approaches by t = {t}: {ratio} of R0 t"
     );
 }
+
+/// The memory estimate's share of clusters left at s
+/// (`particle_memory::clusters_left`) bounds what runs leave: 40 000 rods
+/// at α = 0.4, 0.6 and 0.65 to s = 200 (where the share falls slowest, at
+/// α = 0.65), every output's clusters per initial cluster (M0 / n0, the
+/// rods start has n0 = 1) below the bound, and the bound within 3× of the
+/// largest share (it must not make the estimate useless either).
+#[test]
+fn the_clusters_left_bound_holds_for_the_runs() {
+    use smolsed_study::engines::particle_memory::clusters_left;
+    let tmp = tempfile::tempdir().unwrap();
+    for alpha in ["0.4", "0.6", "0.65"] {
+        let out = format!("a{alpha}");
+        let o = smolsed(
+            tmp.path(),
+            &[
+                "particles",
+                "--alpha",
+                alpha,
+                "--monomers",
+                "40000",
+                "--runs",
+                "1",
+                "--seed",
+                "9",
+                "--s-values",
+                "10,25,75,200",
+                "--out",
+                &out,
+            ],
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(tmp.path().join(&out).join("moments.csv")).unwrap();
+        let a: f64 = alpha.parse().unwrap();
+        let mut nearest: f64 = 0.0;
+        for line in text.lines().skip(1) {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let (m0, s) = (v[1], v[4]);
+            let bound = clusters_left(a, s);
+            assert!(
+                m0 <= bound,
+                "alpha {alpha}: share {m0} at s = {s} above the bound {bound}"
+            );
+            nearest = nearest.max(m0 / bound);
+        }
+        eprintln!("alpha {alpha}: largest share / bound {nearest:.3}");
+        assert!(
+            nearest > 1.0 / 3.0,
+            "alpha {alpha}: the bound is {:.1}x the share",
+            1.0 / nearest
+        );
+    }
+}

@@ -32,10 +32,15 @@ pub const BYTES_PER_HELD_RECORD: u64 = 44;
 pub const ADDRESS_SPACE_PER_THREAD: u64 = 66 << 20;
 
 /// The share of the initial clusters alive at s (monomer units) for
-/// α ≤ ⅔, an upper bound measured on 10⁶ rods at α = 0.4, 0.55, 0.65
-/// (A s^−β with the largest A and smallest β that bound them all); 1 for
-/// α > ⅔, where the largest cluster runs away with the mass and most
-/// clusters are left at every output.
+/// α ≤ ⅔: an upper bound A s^−β on measured runs, with the smallest β
+/// (the slowest fall, at α = 0.65: the share 0.67, 0.57, 0.46, 0.36 at
+/// s = 10, 25, 75, 200 with 125 000 rods) and the largest A over them and
+/// α = 0.6 with 1.6·10⁷ rods (0.53 at s = 20 … 0.036 at s = 25 600);
+/// checked against runs at α = 0.4, 0.6 and 0.65 by the particle tests.
+/// (An earlier bound, 1.6 s^−½, fell below the measured share by up to
+/// 3× and the estimate of 1.6·10⁷ rods with it.) 1 for α > ⅔, where the
+/// largest cluster runs away with the mass and most clusters are left at
+/// every output.
 pub fn clusters_left(alpha: f64, s: f64) -> f64 {
     if alpha > 2.0 / 3.0 {
         return 1.0;
@@ -44,9 +49,30 @@ pub fn clusters_left(alpha: f64, s: f64) -> f64 {
 }
 
 /// The prefactor of [`clusters_left`].
-pub const CLUSTERS_LEFT_A: f64 = 1.6;
+pub const CLUSTERS_LEFT_A: f64 = 1.4;
 /// The exponent of [`clusters_left`].
-pub const CLUSTERS_LEFT_BETA: f64 = 0.5;
+pub const CLUSTERS_LEFT_BETA: f64 = 0.25;
+
+/// Hands the memory freed since the last call back to the system (glibc's
+/// `malloc_trim`; nothing elsewhere). A finished run frees its system —
+/// millions of rod lists of a few hundred bytes, which glibc keeps in its
+/// heap for reuse — just before the tables are built in large new blocks
+/// that cannot reuse them: without this the resident memory at the tables
+/// is the system's and the tables' together (4·10⁶ rods at α = 0.6 to
+/// s = 6400: a peak of 1.23 GB against 0.79 GB while running).
+pub fn release_freed() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        unsafe extern "C" {
+            fn malloc_trim(pad: usize) -> i32;
+        }
+        // SAFETY: malloc_trim only returns free pages of glibc's heaps to
+        // the kernel; it takes no pointer and has no precondition
+        unsafe {
+            malloc_trim(0);
+        }
+    }
+}
 
 /// What a particle ensemble needs, before it starts.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -276,7 +302,9 @@ mod tests {
         let p = plan(1_000_000, 4, 0.6, vec![100.0, 400.0]);
         let e2 = EnsembleMemory::of(&p, 2, 2);
         let e1 = EnsembleMemory::of(&p, 1, 2);
-        let proj = (1e6 * 1.6 / 10.0f64).ceil() as u64 + (1e6 * 1.6 / 20.0f64).ceil() as u64;
+        // 1.4 s^-¼ at s = 100 and 400: 1.4/√10 and 1.4/√20
+        let proj =
+            (1e6 * 1.4 / 10f64.sqrt()).ceil() as u64 + (1e6 * 1.4 / 20f64.sqrt()).ceil() as u64;
         assert_eq!(e2.projections, proj);
         let finished = 999_999 * 44 + proj * 24;
         assert_eq!(e2.running, 2 * (e2.run.peak + proj * 24) + 2 * finished);

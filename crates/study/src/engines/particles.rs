@@ -170,6 +170,7 @@ impl RunState {
         });
         if let Phase::Running(sim) = std::mem::replace(&mut self.phase, placeholder) {
             self.phase = Phase::Finished(sim.finish());
+            super::particle_memory::release_freed();
         } else {
             unreachable!("a run is finished once");
         }
