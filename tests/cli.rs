@@ -149,6 +149,9 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
         (&["--alpha", "0.5"], "can never be reached"),
         (&["--rtol", "0"], "rtol"),
         (&["--atol", "-1"], "atol"),
+        // one threshold, the integrator's: at most 1e-5 × n0
+        (&["--atol", "1e-4"], "give atol at most 1e-5 × n0"),
+        (&["--atol", "1"], "give atol at most 1e-5 × n0"),
         (&["--bins-per-decade", "0"], "bins-per-decade"),
         (&["--exact-below", "0"], "exact-below"),
         (&["--exact-below", "100000000"], "exact-below"),
@@ -157,6 +160,11 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
             "bins, more than the limit",
         ),
         (&["--bins-per-decade", "5000"], "bins-per-decade"),
+        // named as itself, not as the exact-below it would imply
+        (
+            &["--bins-per-decade", "10000000"],
+            "bins-per-decade must be between 1 and 1000",
+        ),
         (&["--times", "nan"], "times"),
         (&["--s-values", "inf"], "s-values"),
         (&["--max-mass", "1"], "max-mass"),
@@ -239,4 +247,19 @@ fn negative_values_get_the_real_check() {
         assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+/// A run at n0 = 10¹⁰ comes at t/n0 of the run at n0 = 1 (t(s = 20) =
+/// 4.662963), and the terminal shows it in scientific notation, not as
+/// 0.000000.
+#[test]
+fn the_terminal_shows_small_times_in_scientific_notation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &["run", "--n0", "1e10", "--s-values", "20", "--out", "n"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("4.662963e-10"), "{said}");
 }

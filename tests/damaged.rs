@@ -318,11 +318,11 @@ fn an_output_under_a_file_is_refused_before_the_run() {
         ),
         (
             &["validate", "exact", "--quick", "--out", "afile/sub"],
-            "--out afile/sub: cannot be used as a directory",
+            "--out afile/sub: cannot be used as a directory: afile is not a directory",
         ),
         (
             &["validate", "exact", "--quick", "--work", "afile/sub"],
-            "--work afile/sub: cannot be used as a directory",
+            "--work afile/sub: cannot be used as a directory: afile is not a directory",
         ),
     ];
     for (args, needle) in cases {

@@ -291,3 +291,40 @@ fn df_and_bins_per_decade_are_swept_too() {
     assert_eq!(meta["parameters"]["kernel"]["df"], 2.8);
     assert_eq!(meta["parameters"]["grid"]["bins_per_decade"], 10);
 }
+
+/// A point whose run warns (a capped grid that lost 74% of its mass) has
+/// the warning on stderr and in the summary's `note`, and the fits its
+/// analysis doubts in `doubtful`.
+#[test]
+fn a_points_warnings_reach_the_terminal_and_the_summary() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &[
+            "scan",
+            "--engine",
+            "ode",
+            "--alpha",
+            "0.55",
+            "--max-mass",
+            "200",
+            "--s-values",
+            "20,50,100",
+            "--out",
+            "cap",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("warning: point alpha-0.550:") && err.contains("left the grid"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(tmp.path().join("cap/summary.csv")).unwrap();
+    let row = text.lines().nth(1).unwrap();
+    assert!(row.contains("73.768% by the last"), "{row}");
+    assert!(
+        row.ends_with("tau;small_x_shape;tail;growth;tau_predicted;collapse"),
+        "{row}"
+    );
+}

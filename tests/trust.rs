@@ -265,3 +265,31 @@ fn instantly_gelling_parameters_get_one_behaviour() {
         "{out}"
     );
 }
+
+/// A capped grid that lost 74% of its mass by the last output
+/// (`--max-mass 200 --s-values 20,50,100`) gives fits of a truncated
+/// system: the fits of the distribution and the growth law are doubtful,
+/// naming the loss and the cap; the same run uncapped has no such doubt.
+#[test]
+fn fits_of_a_run_that_lost_its_mass_are_doubtful() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (dir, cap) in [("capped", Some("200")), ("free", None)] {
+        let mut args = vec!["run", "--s-values", "20,50,100", "--out", dir];
+        if let Some(c) = cap {
+            args.extend_from_slice(&["--max-mass", c]);
+        }
+        ok(&smolsed(tmp.path(), &args));
+        ok(&smolsed(tmp.path(), &["analyze", dir]));
+        let e = json(&tmp.path().join(dir).join("exponents.json"));
+        for key in ["tail_trust", "collapse_trust", "growth_trust", "tau_trust"] {
+            let why = reasons(&e, key);
+            let doubted = why.contains("left the grid past its largest mass");
+            if cap.is_some() {
+                assert!(doubted && why.contains("73.8%"), "{dir} {key}: {why}");
+                assert_eq!(e[key]["ok"], false, "{dir} {key}");
+            } else {
+                assert!(!doubted, "{dir} {key}: {why}");
+            }
+        }
+    }
+}

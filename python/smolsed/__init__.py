@@ -40,6 +40,7 @@ functions that need one say what to install (``pip install
 from __future__ import annotations
 
 import inspect
+import warnings
 import textwrap
 
 import numpy as np
@@ -65,6 +66,7 @@ __all__ = [
     "Analysis",
     "SolverError",
     "IncompleteRunError",
+    "RunWarning",
     "__version__",
 ]
 
@@ -151,7 +153,9 @@ def _engine_function(engine, name, summary, extras, call, returns, raises, examp
         options = {k: v for k, v in kwargs.items() if k in names and v is not None}
         extra = {p.name: kwargs.get(p.name, p.default) for p, _, _ in extras}
         with Bar(bool(extra.pop("progress")), name) as bar:
-            return call(options, progress=bar.callback, **extra)
+            result = call(options, progress=bar.callback, **extra)
+        _warn_of(result)
+        return result
 
     params = [
         inspect.Parameter(s["name"], inspect.Parameter.KEYWORD_ONLY, default=None,
@@ -170,9 +174,25 @@ def _engine_function(engine, name, summary, extras, call, returns, raises, examp
         "Parameters\n----------\n" + "\n".join(docs),
         "Returns\n-------\n" + returns.strip(),
         "Raises\n------\n" + raises.strip(),
+        "Warns\n-----\nRunWarning\n    Each warning of the run (``parameters['warnings']``, the CLI's\n"
+        "    stderr): mass lost past a capped grid, a grid or tolerance outside the\n"
+        "    validated range, a kernel that gels instantly; the files are complete.",
         "Examples\n--------\n" + examples.strip(),
     ])
     return f
+
+
+class RunWarning(UserWarning):
+    """A run's warning (run.json's ``warnings``, what the CLI prints on
+    stderr): its files are complete, and the message says which of their
+    numbers to distrust (docs/cli.md lists every warning)."""
+
+
+def _warn_of(result):
+    """Issues each of a finished run's warnings as a :class:`RunWarning`."""
+    meta = getattr(result, "parameters", None)
+    for w in (meta or {}).get("warnings", []) if isinstance(meta, dict) else []:
+        warnings.warn(str(w), RunWarning, stacklevel=3)
 
 
 def _keyword(name, default):

@@ -503,3 +503,15 @@ def test_numpy_arrays_are_the_lists_they_hold():
 def test_a_non_whole_mass_in_the_exact_region_is_refused():
     with pytest.raises(ValueError, match="whole masses"):
         smolsed.run(init=([1.3, 2], [0.5, 0.5]), times=[1e-9])
+
+
+def test_a_runs_warnings_are_python_warnings():
+    # the capped grid of the CLI's warning: 74% of the mass lost by s = 100
+    with pytest.warns(smolsed.RunWarning, match="left the grid"):
+        r = smolsed.run(max_mass=200, s_values=[20, 50, 100])
+    assert r.parameters["warnings"], "the warning is in run.json too"
+    # a run without warnings issues none
+    import warnings as w
+    with w.catch_warnings():
+        w.simplefilter("error", smolsed.RunWarning)
+        smolsed.run(s_values=[20])

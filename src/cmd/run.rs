@@ -91,6 +91,17 @@ fn print_units(units: Option<&smolsed_cloud::Units>) {
     }
 }
 
+/// `x` with `digits` decimals, or in scientific notation where the fixed
+/// form would show no digit or too many (|x| below 10⁻³ or from 10⁷ on,
+/// as at n0 = 10¹⁰ or 10⁻³⁰⁰).
+fn readable(x: f64, digits: usize) -> String {
+    if x != 0.0 && !(1e-3..1e7).contains(&x.abs()) {
+        format!("{x:.digits$e}")
+    } else {
+        format!("{x:.digits$}")
+    }
+}
+
 /// The heading of the time-in-seconds column of a physical run.
 fn seconds_head(m: &smolsed_study::run_dir::Moments) -> String {
     m.t_s
@@ -135,9 +146,9 @@ fn print_ode(dir: &Path, p: &OdeProblem, data: &RunData) {
     );
     for k in 0..m.len() {
         println!(
-            "{}{:>14.6} {:>14.6} {:>14.6e} {:>14.6e}",
+            "{}{:>14} {:>14.6} {:>14.6e} {:>14.6e}",
             seconds_cell(m, k),
-            m.t[k],
+            readable(m.t[k], 6),
             m.m2[k] / m.m1[k],
             m.m0[k],
             m.m2[k]
@@ -200,9 +211,9 @@ pub fn mc(args: McArgs) -> Result<(), StudyError> {
     let se = m.se.as_ref().expect("an ensemble has standard errors");
     for k in 0..m.len() {
         println!(
-            "{}{:>14.6} {:>14.6} ± {:<7.1e} {:>12.6e} ± {:<7.1e}",
+            "{}{:>14} {:>14.6} ± {:<7.1e} {:>12.6e} ± {:<7.1e}",
             seconds_cell(m, k),
-            m.t[k],
+            readable(m.t[k], 6),
             m.s[k],
             se.s[k],
             m.m0[k],
@@ -387,9 +398,9 @@ fn print_particles(dir: &Path, data: &RunData) {
     );
     for k in 0..m.len() {
         println!(
-            "{}{:>12.5} {:>12.3} {:>14.6e}",
+            "{}{:>12} {:>12.3} {:>14.6e}",
             seconds_cell(m, k),
-            m.t[k],
+            readable(m.t[k], 5),
             m.s[k],
             m.m0[k]
         );

@@ -28,20 +28,34 @@ pub struct ValidateArgs {
     pub strict: bool,
 }
 
-/// Makes the root `dir` of `flag` (or finds it) and checks that it takes
-/// a new file, before any case runs: a root that cannot be written is a
-/// usage error of one line (exit 2), not a failure found after the first
-/// case has computed.
+/// Checks that the root `dir` of `flag` can be used before any case runs:
+/// an existing directory, or one that can be made in its nearest existing
+/// ancestor, either taking a new file (tried with a probe file, removed at
+/// once). Creates nothing, so an unknown case still leaves no trace; a root
+/// that cannot be written is a usage error of one line (exit 2), not a
+/// failure found after the first case has computed.
 fn usable_root(dir: &std::path::Path, flag: &str) -> Result<(), StudyError> {
-    let bad = |e: std::io::Error| {
+    let bad = |why: String| {
         smolsed_study::usage(format!(
-            "{flag} {}: cannot be used as a directory: {e}",
+            "{flag} {}: cannot be used as a directory: {why}",
             dir.display()
         ))
     };
-    std::fs::create_dir_all(dir).map_err(bad)?;
-    let probe = dir.join(format!(".smolsed-probe-{}", std::process::id()));
-    std::fs::File::create(&probe).map_err(bad)?;
+    let mut at = dir;
+    while !at.exists() {
+        match at.parent() {
+            Some(p) if !p.as_os_str().is_empty() => at = p,
+            _ => {
+                at = std::path::Path::new(".");
+                break;
+            }
+        }
+    }
+    if !at.is_dir() {
+        return Err(bad(format!("{} is not a directory", at.display())));
+    }
+    let probe = at.join(format!(".smolsed-probe-{}", std::process::id()));
+    std::fs::File::create(&probe).map_err(|e| bad(e.to_string()))?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
 }

@@ -20,11 +20,13 @@ impl GridSpec {
     /// Checks the parameters: 1 ≤ K ≤ [`MAX_EXACT_MASSES`](crate::MAX_EXACT_MASSES),
     /// 1 ≤ B ≤ 1000, max mass finite and ≥ 2.
     pub fn validate(&self) -> Result<(), KernelError> {
-        if !(1..=crate::MAX_EXACT_MASSES as u64).contains(&self.exact_below) {
-            return Err(KernelError::InvalidExactBelow(self.exact_below));
-        }
+        // B first: the default K is derived from it, so a B out of range
+        // must be named as B, not as the K it implies
         if !(1..=1000).contains(&self.bins_per_decade) {
             return Err(KernelError::InvalidBinsPerDecade(self.bins_per_decade));
+        }
+        if !(1..=crate::MAX_EXACT_MASSES as u64).contains(&self.exact_below) {
+            return Err(KernelError::InvalidExactBelow(self.exact_below));
         }
         if let Some(m) = self.max_mass
             && !(m.is_finite() && m >= 2.0)

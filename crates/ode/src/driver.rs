@@ -537,7 +537,9 @@ fn check_method(method: Method, sys: &Sectional) -> Result<(), OdeError> {
     Ok(())
 }
 
-/// Refuses a start whose collision rates underflow: the largest rate
+/// Refuses a start whose collision rates underflow or overflow: the largest
+/// rate is not finite while the same distribution at unit total number
+/// has finite rates ([`OdeError::Overflow`]), or the largest rate
 /// `|f|` is below the smallest normal double (zero or subnormal, so with
 /// too few digits) while the same distribution scaled to unit total number
 /// has non-zero rates (the rates are quadratic in the counts, so they
@@ -545,7 +547,9 @@ fn check_method(method: Method, sys: &Sectional) -> Result<(), OdeError> {
 /// the start ([`OdeError::NoEvolution`] if an s-value is asked for).
 fn check_underflow(run: &mut Integrator<'_>) -> Result<(), OdeError> {
     let largest = |f: &[f64]| f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    if largest(&run.state.f) >= f64::MIN_POSITIVE {
+    let top = largest(&run.state.f);
+    let overflow = !top.is_finite() || run.state.f.iter().any(|v| !v.is_finite());
+    if top >= f64::MIN_POSITIVE && !overflow {
         return Ok(());
     }
     let n = run.sys.n_bins();
@@ -558,7 +562,10 @@ fn check_underflow(run: &mut Integrator<'_>) -> Result<(), OdeError> {
     run.sys.rhs(&unit, &mut f);
     run.stats.rhs_evals += 1;
     let unit_rate = largest(&f);
-    if unit_rate > 0.0 {
+    if overflow && unit_rate.is_finite() {
+        return Err(OdeError::Overflow { m0, unit_rate });
+    }
+    if unit_rate > 0.0 && !overflow {
         return Err(OdeError::Underflow { m0, unit_rate });
     }
     Ok(())

@@ -119,6 +119,14 @@ pub enum OdeError {
         min = f64::MIN_POSITIVE
     )]
     Underflow { m0: f64, unit_rate: f64 },
+    /// The collision rates of the start overflow the floating-point range
+    /// (they are quadratic in the counts: `unit_rate · m0²`).
+    #[error(
+        "the collision rates overflow: with a total number of {m0:.3e} they are about 1e{exponent:.0} ({unit_rate:.3e} times the total number squared), past the largest double ({max:.1e}); the equations are the same at any total number up to the time unit (n -> c n, t -> t / c), so a total number near 1 gives the same run (`n0`)",
+        exponent = unit_rate.log10() + 2.0 * m0.log10(),
+        max = f64::MAX
+    )]
+    Overflow { m0: f64, unit_rate: f64 },
     /// The grid's top ran to infinity at a finite time: the moments blow
     /// up (a gelling kernel), before the next output time.
     #[error(
@@ -148,6 +156,7 @@ impl OdeError {
                 | OdeError::NoEvolution { .. }
                 | OdeError::SAboveTop { .. }
                 | OdeError::Underflow { .. }
+                | OdeError::Overflow { .. }
         )
     }
 }

@@ -27,7 +27,10 @@ pub(crate) const TIME_SNAP_FRACTION: f64 = 1e-13;
 pub(crate) const MIN_STEP_FRACTION: f64 = 1e-14;
 
 /// The time scale of the smallest step near t = 0, where t itself gives
-/// none (in the kernel's time unit; the limit there is 1e-17).
+/// none (in the kernel's time unit; the limit there is 1e-17), for a start
+/// whose own time scale Σ|y|/Σ|f| is at least 1; a faster start (a large
+/// total number: the rates grow as its square) scales it down with its
+/// time scale, so that n0 = 10¹⁶ runs as n0 = 1 does, in its own time.
 pub(crate) const MIN_STEP_TIME: f64 = 1e-3;
 
 /// The first step makes `h·|f|` this fraction of `|y|` in the weighted
@@ -148,6 +151,9 @@ pub(crate) struct Integrator<'a> {
     stepper: Stepper,
     pub(crate) stats: Stats,
     pub(crate) options: &'a SolverOptions,
+    /// The time below which t gives the smallest step no scale
+    /// ([`MIN_STEP_TIME`] × the start's time scale, at most 1).
+    time_floor: f64,
 }
 
 impl<'a> Integrator<'a> {
@@ -167,6 +173,13 @@ impl<'a> Integrator<'a> {
         let stepper = Stepper::new(options.method, dim);
         let controller = PiController::new(stepper.embedded_order());
         let h = initial_step(&u0, &f, options);
+        let norm = |v: &[f64]| v.iter().map(|x| x.abs()).sum::<f64>();
+        let scale = norm(&u0) / norm(&f);
+        let time_floor = if scale.is_finite() && scale > 0.0 {
+            MIN_STEP_TIME * scale.min(1.0)
+        } else {
+            MIN_STEP_TIME
+        };
         Integrator {
             sys,
             state: State {
@@ -181,6 +194,7 @@ impl<'a> Integrator<'a> {
             stepper,
             stats,
             options,
+            time_floor,
         }
     }
 
@@ -227,7 +241,7 @@ impl<'a> Integrator<'a> {
                 self.stats.rejected_steps += 1;
                 state.h *= state.controller.reject(en);
                 let (t, h) = (state.t, state.h);
-                if h < MIN_STEP_FRACTION * t.max(MIN_STEP_TIME) {
+                if h < MIN_STEP_FRACTION * t.max(self.time_floor) {
                     if !finite {
                         return Err(OdeError::NonFinite { t, h });
                     }

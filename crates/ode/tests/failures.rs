@@ -301,6 +301,41 @@ impl Kernel for UserProduct {
     }
 }
 
+/// The equations are the same at any total number up to the time unit
+/// (n → c n, t → t/c): at n0 = 10¹⁶ and 10¹⁰⁰ (where the smallest step
+/// near t = 0 once stopped every run below 10⁻¹⁷) the s-values come at
+/// t/n0 and with M0 × n0 of the run at n0 = 1, to 10⁻⁹; at n0 = 10³⁰⁰ the
+/// rates (0.1 n0²) overflow and the run is refused naming them.
+#[test]
+fn a_large_total_number_runs_in_its_own_time_or_is_refused() {
+    let outputs = Outputs::SValues(vec![20.0, 50.0]);
+    let unit = go(&paper(None), outputs.clone(), &SolverOptions::defaults(1.0)).unwrap();
+    for n0 in [1e16, 1e100] {
+        let big = Problem { n0, ..paper(None) };
+        let run = go(&big, outputs.clone(), &SolverOptions::defaults(n0)).unwrap();
+        for (a, b) in unit.snapshots.iter().zip(&run.snapshots) {
+            assert!(
+                (b.t * n0 / a.t - 1.0).abs() < 1e-9,
+                "n0 {n0:e}: t {} against {}",
+                b.t,
+                a.t
+            );
+            let m0 = |snap: &smolsed_ode::Snapshot| {
+                (0..snap.n_bins).map(|k| snap.state[2 * k]).sum::<f64>()
+            };
+            assert!((m0(b) / n0 / m0(a) - 1.0).abs() < 1e-9, "n0 {n0:e}: M0");
+        }
+    }
+    let huge = Problem {
+        n0: 1e300,
+        ..paper(None)
+    };
+    let err = go(&huge, outputs, &SolverOptions::defaults(1e300)).unwrap_err();
+    assert!(err.is_refusal(), "{err}");
+    assert!(matches!(err, OdeError::Overflow { .. }), "{err}");
+    assert!(err.to_string().contains("about 1e599"), "{err}");
+}
+
 /// The product kernel gels at t = 1/n0 (M2 = n0/(1 − n0 t)). Asked for
 /// t = 2, a grid without a largest mass stops at the moments' blow-up,
 /// with the time it happens: the user's x·y (full tables) and the

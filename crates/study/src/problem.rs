@@ -28,10 +28,11 @@ pub const DEFAULT_S_VALUES: [f64; 5] = [20.0, 50.0, 150.0, 400.0, 1000.0];
 /// fig. 2 only — s = 1000 would leave 375 clusters of 250 000 rods, too few
 /// for a distribution.
 pub const DEFAULT_PARTICLE_S_VALUES: [f64; 4] = [20.0, 50.0, 150.0, 400.0];
-/// An absolute tolerance at or above this × n0 is refused: it is
-/// comparable to the counts themselves (the largest count of the start is
-/// n0/2), and the step controller would control none of their digits.
-pub const MAX_ATOL_PER_N0: f64 = 1e-3;
+/// An absolute tolerance above this × n0 is refused, before the run: the
+/// integrator's own limit ([`smolsed_ode::MAX_ATOL_FRACTION`], of the total
+/// initial number n0; measured there: 10⁻⁴ n0 moves M0 by 6.7%), one
+/// threshold for the message and the docs.
+pub const MAX_ATOL_PER_N0: f64 = smolsed_ode::MAX_ATOL_FRACTION;
 /// The absolute tolerance the report card validates, per n0 (the default).
 pub const VALIDATED_ATOL_PER_N0: f64 = 1e-12;
 
@@ -527,11 +528,11 @@ impl OdeProblem {
             };
             crate::StudyError::InvalidParameter { param, message }
         })?;
-        if solver.atol >= MAX_ATOL_PER_N0 * setup.n0 {
+        if solver.atol > MAX_ATOL_PER_N0 * setup.n0 {
             return Err(invalid(
                 "atol",
                 format!(
-                    "= {} is comparable to the counts (the start has n0 = {} per unit volume): the solver would control no digit of them; give atol below {:e} × n0 (the default is {:e} × n0)",
+                    "= {} is comparable to the counts (the start has n0 = {} per unit volume): the solver would control no digit of them; give atol at most {:e} × n0 (the default is {:e} × n0)",
                     solver.atol,
                     setup.n0,
                     MAX_ATOL_PER_N0,

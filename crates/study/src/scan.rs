@@ -559,8 +559,19 @@ fn skipped_row(
     }
 }
 
+/// A point's note: why it stopped early (`first`), then the run's
+/// warnings (run.json's), joined by "; "; `None` when there is neither.
+fn warned(meta: &crate::RunMeta, first: Option<String>) -> Option<String> {
+    let parts: Vec<String> = first
+        .into_iter()
+        .chain(meta.warnings().iter().cloned())
+        .collect();
+    (!parts.is_empty()).then(|| parts.join("; "))
+}
+
 /// Runs the engine of one point into `dir`; returns a note when the run
-/// stopped before its last output.
+/// stopped before its last output or warned (relayed on stderr and kept in
+/// the summary's `note`).
 fn run_engine(
     scan: &Scan,
     p: &Point,
@@ -582,7 +593,10 @@ fn run_engine(
                     last = Instant::now();
                 }
             })
-            .and_then(|d| d.save(Some(dir), false).map(|_| None))
+            .and_then(|d| {
+                d.save(Some(dir), false)?;
+                Ok(warned(&d.meta, None))
+            })
         }
         Engine::Mc => {
             let problem = McProblem::resolve(options)?;
@@ -601,12 +615,13 @@ fn run_engine(
             };
             let data = crate::run_mc(&problem, command_line, &progress)?;
             data.save(Some(dir), false)?;
-            Ok(match &data.meta.engine {
+            let incomplete = match &data.meta.engine {
                 crate::run_dir::EngineMeta::Mc(m) => {
                     m.message.as_ref().map(|m| format!("incomplete: {m}"))
                 }
                 _ => None,
-            })
+            };
+            Ok(warned(&data.meta, incomplete))
         }
         Engine::Particles => {
             let start = if resumable {

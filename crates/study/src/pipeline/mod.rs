@@ -221,6 +221,31 @@ fn linear_sizes(dists: &[Distribution], curves: &[Curve], df: f64) -> Vec<Linear
         .collect()
 }
 
+/// Why a capped run's fits of the distribution are doubtful: more than
+/// [`smolsed_ode::LOST_MASS_WARNING`] of the initial mass had left the grid
+/// past its largest mass by the last output (the `lost_mass` column of an
+/// ODE run), so φ, its tail and the growth law are those of a truncated
+/// system (`--max-mass 200 --s-values 20,50,100` loses 74%: θ 0.65 where
+/// the uncapped run gives 1.90). `None` for a run that kept its mass.
+fn lost_mass_doubt(run: &RunData) -> Option<String> {
+    let lost = run.moments.lost_mass.as_ref()?;
+    let m1 = &run.moments.m1;
+    let (k, fraction) = lost
+        .iter()
+        .zip(m1)
+        .map(|(l, m)| l / (l + m))
+        .enumerate()
+        .filter(|(_, f)| f.is_finite())
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    (fraction > smolsed_ode::LOST_MASS_WARNING).then(|| {
+        format!(
+            "{:.1}% of the mass had left the grid past its largest mass by t = {:.4} (`max_mass`): the distribution is that of a truncated system; raise the cap",
+            100.0 * fraction,
+            run.moments.t[k]
+        )
+    })
+}
+
 /// Analyses a run: τ, shape, tail, growth law, collapse, and the cluster
 /// geometry when the run has it. Data that cannot be the run's (a
 /// truncated distribution.csv, fewer than two outputs) are a usage error;
@@ -260,7 +285,7 @@ pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
         .map(|f| f.fit.df)
         .or_else(|| run.meta.kernel_df());
     let largest = largest_part(run, &curves);
-    let exponents = Exponents {
+    let mut exponents = Exponents {
         engine: run.meta.engine_name().into(),
         t: finite(last.t),
         s: finite(last.s),
@@ -293,6 +318,18 @@ pub fn analyze(run: &RunData, windows: &Windows) -> Result<Analysis> {
         mass_dimension: mass_dimension_part(run),
         analysed: None,
     };
+    if let Some(why) = lost_mass_doubt(run) {
+        for trust in [
+            &mut exponents.tau.trust,
+            &mut exponents.shape.trust,
+            &mut exponents.tail.trust,
+            &mut exponents.growth.trust,
+            &mut exponents.predicted.trust,
+            &mut exponents.collapse.trust,
+        ] {
+            trust.doubt(why.clone());
+        }
+    }
     Ok(Analysis {
         exponents,
         linear_size: size_df.map(|df| linear_sizes(&dists, &curves, df)),

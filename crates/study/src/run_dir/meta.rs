@@ -388,6 +388,15 @@ pub struct ParticleMeta {
 }
 
 impl RunMeta {
+    /// The run's warnings (`run.json`'s `warnings`; the particles have none).
+    pub fn warnings(&self) -> &[String] {
+        match &self.engine {
+            EngineMeta::Ode(m) => &m.warnings,
+            EngineMeta::Mc(m) => &m.warnings,
+            EngineMeta::Particles(_) => &[],
+        }
+    }
+
     /// A new `run.json` for `engine`, with the program's version.
     pub fn new(command_line: Vec<String>, engine: EngineMeta) -> Self {
         RunMeta {
