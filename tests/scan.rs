@@ -32,10 +32,19 @@ fn summary(dir: &Path) -> Vec<String> {
             .unwrap()
             .ends_with(",wall_seconds,note,doubtful")
     );
+    // the wall time is the 17th field, before `note` (which may be quoted
+    // and hold commas)
+    let wall = text
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "wall_seconds")
+        .unwrap();
     text.lines()
         .map(|l| {
-            let mut cols: Vec<&str> = l.split(',').collect();
-            cols.remove(cols.len() - 3);
+            let mut cols: Vec<&str> = l.splitn(wall + 2, ',').collect();
+            cols.remove(wall);
             cols.join(",")
         })
         .collect()

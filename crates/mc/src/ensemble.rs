@@ -89,16 +89,26 @@ pub struct Ensemble {
 /// One run's outputs, why it ended, and its counters.
 type RunResult = (Vec<RunOutput>, StopReason, Counters);
 
-/// Mean and standard error of the mean, computed on the values divided by
-/// the largest |value| and scaled back, so that neither the sum nor the
-/// squares overflow or underflow at any representable scale (n0 = 10^±300
-/// gives moments near 10^±300).
+/// Mean and standard error of the mean: the plain sums for values within
+/// 10^±100, else on the values divided by the largest |value| and scaled
+/// back, so that neither the sum nor the squares overflow or underflow at
+/// any representable scale (n0 = 10^±300 gives moments near 10^±300).
 fn mean_se(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     let n = values.clone().count() as f64;
     let scale = values.clone().fold(0.0f64, |a, v| a.max(v.abs()));
     if !(scale > 0.0 && scale.is_finite()) {
         let mean = values.clone().sum::<f64>() / n;
         return (mean, if n < 2.0 { f64::NAN } else { 0.0 * mean });
+    }
+    if (1e-100..1e100).contains(&scale) {
+        // the plain sums (what every earlier run computed, to the bit): no
+        // square of these values leaves the range of a double
+        let mean = values.clone().sum::<f64>() / n;
+        if n < 2.0 {
+            return (mean, f64::NAN);
+        }
+        let var = values.map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        return (mean, (var / n).sqrt());
     }
     let mean = values.clone().map(|v| v / scale).sum::<f64>() / n;
     if n < 2.0 {
