@@ -185,8 +185,8 @@ fn a_failed_df_fit_names_its_mass_window_and_spares_the_rest() {
     assert_eq!(e["tau_predicted_trust"]["ok"], false);
 }
 
-/// ν > 1 (α = 1 at the default d_f = 3, or d_f = 1.5): the ODE warns, and
-/// when mass runs off its growing grid it stops naming the cause and
+/// ν > 1 (α = 1 at the default d_f = 3, or d_f = 1.5): without a cap the
+/// ODE refuses in one line naming ν, the cause and
 /// --max-mass (not "mass not conserved", not s = −3.37e3); with a cap it
 /// runs, the warning in run.json; the MC warns that N is its cap; theory
 /// has no d_f*.
@@ -210,7 +210,12 @@ fn instantly_gelling_parameters_get_one_behaviour() {
             "{err}"
         );
         assert!(!last.contains("s = -"), "{err}");
-        assert!(err.contains("warning: nu = "), "{err}");
+        // the refusal is the only line: it names ν itself, so the problem's
+        // warnings (printed before a run that goes) are not repeated above it
+        assert!(
+            last.contains("nu = max(") && err.trim_end().lines().count() == 1,
+            "{err}"
+        );
         assert!(!t.join("never").exists());
     }
     let o = smolsed(

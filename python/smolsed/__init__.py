@@ -324,6 +324,9 @@ def theory(alpha: float, df: Optional[float] = None) -> Theory:
     for name, value in (("alpha", alpha), ("df", df)):
         if isinstance(value, (bool, np.bool_)):
             raise TypeError(f"{name} must be a number, got {value!r}")
+        if value is not None and np.ndim(value) > 0:
+            raise TypeError(f"{name} must be a number, got an array of shape {np.shape(value)}"
+                            " (for many values, call theory once per value)")
     return _core.theory(alpha, df)
 
 

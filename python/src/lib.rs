@@ -262,7 +262,17 @@ fn options(
             "init" if !value.is_instance_of::<pyo3::types::PyString>() => {
                 o.init_points = Some(init_points(&value)?);
             }
-            name => o.set(name, &to_json(&value)?).map_err(py_err)?,
+            name => {
+                // a value of no option type names the option it was given for
+                let json = to_json(&value).map_err(|e| {
+                    if e.is_instance_of::<PyTypeError>(value.py()) {
+                        PyTypeError::new_err(format!("{name}: {}", e.value(value.py())))
+                    } else {
+                        e
+                    }
+                })?;
+                o.set(name, &json).map_err(py_err)?
+            }
         }
     }
     Ok((o, user))

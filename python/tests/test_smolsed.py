@@ -326,7 +326,7 @@ def test_a_raising_callable_raises_its_own_error():
         (lambda: smolsed.run(alpha=True), TypeError, "alpha must be a number, got true"),
         (lambda: smolsed.run(bins_per_decade=True), TypeError, "bins_per_decade .* got true"),
         (lambda: smolsed.run(s_values=[[20, 50], [150, 400]]), TypeError, r"s_values must be a list of numbers, got \[\[20,50\]"),
-        (lambda: smolsed.mc(seed=2**70), ValueError, "seed must be a whole number from 0 to .*, got 1180591620717411303424"),
+        (lambda: smolsed.mc(seed=2**70), ValueError, "seed must be a whole number, at least 0 and below 2\\^64 .*, got 1180591620717411303424"),
         (lambda: smolsed.run(alpha="0.5"), TypeError, "alpha must be a number, got '0.5'"),
         (lambda: smolsed.run(df=3, s_values=[20]), ValueError, None),
         (lambda: smolsed.particles(df=2.2), TypeError, "unexpected keyword argument 'df'"),

@@ -20,8 +20,10 @@ fn command_line() -> Vec<String> {
 }
 
 /// Says what `--force` will remove from a taken output directory (the
-/// files of an earlier run, its analysis and figures, a checkpoint).
-fn warn_force(out: Option<&Path>, force: bool) {
+/// files of an earlier run, its analysis and figures, a checkpoint), once
+/// the new run has finished (a run that fails leaves the earlier one), or
+/// `at_start` (the particles, whose checkpoint lives in the directory).
+fn warn_force(out: Option<&Path>, force: bool, at_start: bool) {
     let Some(dir) = out.filter(|_| force) else {
         return;
     };
@@ -34,17 +36,24 @@ fn warn_force(out: Option<&Path>, force: bool) {
     } else {
         ""
     };
-    eprintln!(
-        "warning: --force replaces the earlier run in {}: removing {}{checkpoint}",
-        dir.display(),
-        owned.join(", ")
-    );
+    let (list, dir) = (owned.join(", "), dir.display());
+    if at_start {
+        // the particles keep their checkpoint in the directory from the start
+        eprintln!(
+            "warning: --force replaces the earlier run in {dir}: removing {list} now{checkpoint}"
+        );
+    } else {
+        eprintln!(
+            "warning: --force replaces the earlier run in {dir} once this run has finished: {list} will be removed then (a run that fails leaves them){checkpoint}"
+        );
+    }
 }
 
 /// Runs the rate equations and writes the run directory.
 pub fn run(args: RunArgs) -> Result<(), StudyError> {
     let (options, extras) = args.common.with_config(args.options.options()?)?;
     let problem = OdeProblem::resolve(&options)?;
+    smolsed_study::engines::check_startable(&problem)?;
     let (out, force) = args.common.out(&extras);
     let early: Vec<String> = problem
         .setup
@@ -54,7 +63,7 @@ pub fn run(args: RunArgs) -> Result<(), StudyError> {
         .collect();
     early.iter().for_each(|w| warn(w));
     check_out_dir(out.as_deref(), force)?;
-    warn_force(out.as_deref(), force);
+    warn_force(out.as_deref(), force, false);
     let bar = spinner();
     let mut last_tick = Instant::now();
     let data = smolsed_study::run_ode(&problem, command_line(), |t, s| {
@@ -177,7 +186,7 @@ pub fn mc(args: McArgs) -> Result<(), StudyError> {
     let (out, force) = args.common.out(&extras);
     problem.warnings().iter().for_each(|w| warn(w));
     check_out_dir(out.as_deref(), force)?;
-    warn_force(out.as_deref(), force);
+    warn_force(out.as_deref(), force, false);
     let bar = spinner();
     let started = Instant::now();
     let progress = |r: usize, p: &smolsed_mc::Process| {
@@ -311,7 +320,7 @@ pub fn particles(args: ParticlesArgs) -> Result<(), StudyError> {
             let plan = ParticleProblem::resolve(&options)?;
             check_out_dir(out.as_deref(), force)?;
             print_memory(&plan)?;
-            warn_force(out.as_deref(), force);
+            warn_force(out.as_deref(), force, true);
             Start::Fresh { plan, out, force }
         }
     };

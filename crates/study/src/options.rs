@@ -333,7 +333,10 @@ impl OptionValue for u64 {
         {
             return Ok(u);
         }
-        let expected = format!("a whole number from 0 to {}", u64::MAX);
+        // the option's own range is checked after; this is only the type's
+        let expected =
+            "a whole number, at least 0 and below 2^64 (an option checks its own range after)"
+                .to_string();
         whole(name, value, 0.0, u64::MAX as f64, &expected).map(|v| v as u64)
     }
 }
@@ -352,7 +355,9 @@ impl OptionValue for i64 {
         {
             return Ok(i);
         }
-        let expected = format!("a whole number from {} to {}", i64::MIN, i64::MAX);
+        let expected =
+            "a whole number of magnitude below 2^63 (an option checks its own range after)"
+                .to_string();
         whole(name, value, i64::MIN as f64, i64::MAX as f64, &expected).map(|v| v as i64)
     }
 }
@@ -1027,7 +1032,7 @@ mod tests {
             "{e}"
         );
         let e = o.set("seed", &json!(-1)).unwrap_err().to_string();
-        assert!(e.contains("from 0 to"), "{e}");
+        assert!(e.contains("at least 0 and below 2^64"), "{e}");
         let e = o.set("runs", &json!(2.5)).unwrap_err().to_string();
         assert!(e.contains("whole number") && e.contains("2.5"), "{e}");
         // an integral float is a whole number

@@ -9,5 +9,5 @@ pub mod particle_memory;
 pub mod particles;
 
 pub use mc::{ensemble_tables, run_mc};
-pub use ode::run_ode;
+pub use ode::{check_startable, run_ode};
 pub use particles::run_particles;

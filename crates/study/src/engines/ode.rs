@@ -11,6 +11,25 @@ use smolsed_kernel::Kernel;
 use smolsed_ode::{Problem, Solution, solve_from_init};
 use std::sync::Arc;
 
+/// Refuses a problem no run can answer, before anything is computed (a
+/// front end calls it before it prints the problem's warnings, so the
+/// refusal is the only line): a kernel that gels instantly on a grid
+/// without a largest mass, whose grid would grow after the mass without
+/// end (the mass-drift check caught it with the full tables; the scaled
+/// tables conserve mass to rounding and would step on to the largest grid
+/// allowed).
+pub fn check_startable(problem: &OdeProblem) -> Result<()> {
+    if let Some(why) = crate::problem::instant_gelation(&problem.setup.kernel)
+        && problem.setup.grid.max_mass.is_none()
+    {
+        return Err(StudyError::Numerical(format!(
+            "{why}: on a grid without a largest mass the run would only chase its mass to ever larger clusters; nothing was written. \
+             The result depends on the largest mass allowed: give it with `max_mass` (the mass formed past it is reported as lost_mass)"
+        )));
+    }
+    Ok(())
+}
+
 /// Integrates the rate equations of `problem`. `progress(t, s)` is called
 /// after every accepted step; `command_line` is recorded in `run.json`.
 pub fn run_ode(
@@ -19,17 +38,7 @@ pub fn run_ode(
     progress: impl FnMut(f64, f64),
 ) -> Result<RunData> {
     let kernel: Arc<dyn Kernel> = problem.setup.kernel.implementation()?;
-    if let Some(why) = crate::problem::instant_gelation(&problem.setup.kernel)
-        && problem.setup.grid.max_mass.is_none()
-    {
-        // the grid would grow after the mass without end (the mass-drift
-        // check caught it with the full tables; the scaled tables conserve
-        // mass to rounding and would step on to the largest grid allowed)
-        return Err(StudyError::Numerical(format!(
-            "{why}: on a grid without a largest mass the run would only chase its mass to ever larger clusters; nothing was written. \
-             The result depends on the largest mass allowed: give it with `max_mass` (the mass formed past it is reported as lost_mass)"
-        )));
-    }
+    check_startable(problem)?;
     let solution = solve_from_init(
         &Problem {
             spec: problem.setup.grid,
