@@ -256,6 +256,18 @@ def test_a_callable_sum_kernel_in_the_monte_carlo_meets_the_exact_moments():
     assert np.all(np.abs(m["m2"] - np.exp(2 * t)) <= 4 * m["m2_se"])
 
 
+def test_a_peak_the_default_majorant_misses_raises_naming_the_bound():
+    # K = 1 with a plateau of 101 on the whole masses 34..63, where the
+    # default majorant's 9 x 9 grid of the class box (32, 64] has no point:
+    # the bound is 1.5 there, and the first such pair proposed must raise
+    def plateau(x, y):
+        x, y = np.asarray(x), np.asarray(y)
+        inside = lambda m: (m == np.round(m)) & (m >= 34) & (m <= 63)
+        return np.where(inside(x) & inside(y), 101.0, 1.0)
+    with pytest.raises(smolsed.SolverError, match=r"exceeds its bound 1\.500000e0: the majorant misses a peak"):
+        smolsed.mc(kernel=plateau, init="monodisperse", times=[20, 60], particles=20000, runs=2, seed=1)
+
+
 def test_a_gelling_callable_in_the_monte_carlo_stops_at_its_gel():
     # K = xy gels at t = 1 (the built-in is refused past it before it starts);
     # the callable's degree 2 is sampled and the run stops once one cluster

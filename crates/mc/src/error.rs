@@ -6,7 +6,7 @@ pub enum McError {
     /// A kernel value exceeded its declared bound (the majorant), which
     /// would bias the sampling.
     #[error(
-        "kernel value {value:.6e} at masses ({x}, {y}) exceeds its bound {bound:.6e}: the kernel's bound() is wrong"
+        "kernel value {value:.6e} at masses ({x}, {y}) exceeds its bound {bound:.6e}: the majorant misses a peak of the kernel (for a kernel of your own it is 1.5 × the largest value on a 9 × 9 grid of each mass-class box, which a peak narrower than the grid escapes; a built-in's bound() is exact), and sampling under it would be biased"
     )]
     BoundViolated {
         x: f64,

@@ -222,3 +222,43 @@ fn sampled_degrees_are_the_kernels_degrees() {
         );
     }
 }
+
+/// A kernel of 1 with a plateau of 101 on the whole masses 34–63: the
+/// default majorant samples each class box on a 9 × 9 grid (for (32, 64]
+/// the masses 33, 36.875, …, 64, whole only at the ends), so it bounds the
+/// kernel at 1.5 there; the run must stop with `BoundViolated` the first
+/// time such a pair is proposed, not sample a biased process.
+#[derive(Debug)]
+struct Plateau;
+
+impl Kernel for Plateau {
+    fn rate(&self, x: f64, y: f64) -> f64 {
+        let inside = |m: f64| m.fract() == 0.0 && (34.0..=63.0).contains(&m);
+        if inside(x) && inside(y) { 101.0 } else { 1.0 }
+    }
+    fn name(&self) -> &str {
+        "plateau"
+    }
+}
+
+#[test]
+fn a_peak_the_default_majorant_misses_stops_the_run_naming_it() {
+    let kernel: Arc<dyn Kernel> = Arc::new(Plateau);
+    assert_eq!(kernel.bound((33.0, 64.0), (33.0, 64.0)), 1.5);
+    let rng = Xoshiro256PlusPlus::seed_from_u64(1);
+    let mut p = Process::new(kernel, &vec![1; 20_000], 20_000.0, rng);
+    let err = p
+        .run(&Outputs::Times(vec![20.0, 60.0]), &grid(), 100, |_| {})
+        .unwrap_err();
+    match &err {
+        McError::BoundViolated { x, y, value, bound } => {
+            assert!(
+                (34.0..=63.0).contains(x) && (34.0..=63.0).contains(y),
+                "{err}"
+            );
+            assert_eq!((*value, *bound), (101.0, 1.5));
+        }
+        other => panic!("not a bound violation: {other}"),
+    }
+    assert!(err.to_string().contains("misses a peak"), "{err}");
+}
