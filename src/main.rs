@@ -123,7 +123,27 @@ fn foreign_flag(e: &clap::Error) -> Option<String> {
     elsewhere.then(|| format!("{name} does not apply to smolsed {command}"))
 }
 
+/// Restores the default action of SIGPIPE (Rust ignores it, so a write to
+/// a closed pipe, `smolsed run | head -3`, would panic): the process ends
+/// quietly as other command-line tools do.
+fn default_sigpipe() {
+    #[cfg(unix)]
+    {
+        unsafe extern "C" {
+            fn signal(signum: i32, handler: usize) -> usize;
+        }
+        const SIGPIPE: i32 = 13;
+        const SIG_DFL: usize = 0;
+        // SAFETY: setting a signal's disposition to its default, before any
+        // thread is started; no handler code runs
+        unsafe {
+            signal(SIGPIPE, SIG_DFL);
+        }
+    }
+}
+
 fn main() -> ExitCode {
+    default_sigpipe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

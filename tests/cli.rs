@@ -263,3 +263,66 @@ fn the_terminal_shows_small_times_in_scientific_notation() {
     let said = String::from_utf8_lossy(&o.stdout);
     assert!(said.contains("4.662963e-10"), "{said}");
 }
+
+/// A named spectrum as the start (`--init exponential:20`): the whole
+/// masses k get the spectrum's number in [k − ½, k + ½), a geometric start
+/// of mean 1/(1 − e^{−1/20}) = 20.504166; the ODE holds that M1 to 10⁻⁹
+/// and M0 = n0 to 10⁻⁸ at t = 10⁻⁹, the Monte Carlo's 50 000 particles (each mass
+/// within one particle of its share) the M1 to 0.5% (measured −0.07%);
+/// bad parameters are refused naming init.
+#[test]
+fn a_named_spectrum_starts_each_mean_field_engine() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mean = 1.0 / (1.0 - (-1.0f64 / 20.0).exp());
+    let first_row = |dir: &str| -> Vec<f64> {
+        let text = std::fs::read_to_string(tmp.path().join(dir).join("moments.csv")).unwrap();
+        text.lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect()
+    };
+    let o = smolsed(
+        tmp.path(),
+        &[
+            "run",
+            "--init",
+            "exponential:20",
+            "--times",
+            "1e-9",
+            "--out",
+            "ode",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = first_row("ode");
+    // M0 has fallen by 4.2e-9 in that time (coagulation), M1 not at all
+    assert!(
+        (r[1] - 1.0).abs() < 1e-8 && (r[2] / mean - 1.0).abs() < 1e-9,
+        "{r:?}"
+    );
+    let o = smolsed(
+        tmp.path(),
+        &[
+            "mc",
+            "--init",
+            "exponential:20",
+            "--particles",
+            "50000",
+            "--runs",
+            "1",
+            "--times",
+            "1e-9",
+            "--out",
+            "mc",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = first_row("mc");
+    assert!((r[2] / mean - 1.0).abs() < 5e-3, "{r:?} against {mean}");
+    for bad in ["exponential:-3", "gamma:2", "lognormal:10:0", "weibull:2"] {
+        let o = smolsed(tmp.path(), &["run", "--init", bad, "--out", "never"]);
+        common::assert_one_line_refusal(&o, "init", &bad);
+    }
+}

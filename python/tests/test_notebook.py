@@ -520,3 +520,15 @@ def test_a_runs_warnings_are_python_warnings():
     with w.catch_warnings():
         w.simplefilter("error", smolsed.RunWarning)
         smolsed.run(s_values=[20])
+
+
+def test_a_named_spectrum_is_the_start_of_its_closed_form():
+    # exponential:20 binned at unit width is geometric: p_k = q^(k-1) (1 - q),
+    # q = e^(-1/20); the same start given as arrays gives the same run
+    q = np.exp(-1 / 20)
+    k = np.arange(1, 775)
+    p = q ** (k - 1) * (1 - q)
+    named = smolsed.run(init="exponential:20", s_values=[60, 150]).moments
+    arrays = smolsed.run(init=(k.astype(float), p / p.sum()), s_values=[60, 150]).moments
+    np.testing.assert_allclose(named["t"], arrays["t"], rtol=1e-9)
+    np.testing.assert_allclose(named["m0"], arrays["m0"], rtol=1e-9)

@@ -89,6 +89,21 @@ pub fn run(args: RunArgs) -> Result<(), StudyError> {
     Ok(())
 }
 
+/// The start in a few words: its name, or the number of point masses and
+/// their mean mass (a named spectrum or a start from a file, whose points
+/// run.json lists).
+fn init_words(init: &smolsed_study::problem::Init) -> String {
+    use smolsed_study::problem::Init;
+    match init {
+        Init::Rods => "rods".into(),
+        Init::Monodisperse => "monodisperse".into(),
+        Init::Points(p) => {
+            let mean: f64 = p.iter().map(|&(m, f)| m * f).sum();
+            format!("{}-mass (mean mass {mean:.4})", p.len())
+        }
+    }
+}
+
 /// A physical run's units on one line (run.json's `units`), nothing for a
 /// dimensionless run.
 fn print_units(units: Option<&smolsed_cloud::Units>) {
@@ -136,8 +151,9 @@ fn print_ode(dir: &Path, p: &OdeProblem, data: &RunData) {
         _ => p.setup.kernel.name().to_string(),
     };
     println!(
-        "smolsed run: {kernel}, {:?} start, n0 = {}",
-        p.setup.init, p.setup.n0
+        "smolsed run: {kernel}, {} start, n0 = {}",
+        init_words(&p.setup.init),
+        p.setup.n0
     );
     print_units(meta.units.as_ref());
     println!(
@@ -211,8 +227,12 @@ pub fn mc(args: McArgs) -> Result<(), StudyError> {
     }
     let dir = data.save(out.as_deref(), force)?;
     println!(
-        "smolsed mc: {}, {:?} start, {} particles × {} runs, seed {}",
-        meta.kernel.name, problem.setup.init, problem.particles, problem.runs, problem.seed
+        "smolsed mc: {}, {} start, {} particles × {} runs, seed {}",
+        meta.kernel.name,
+        init_words(&problem.setup.init),
+        problem.particles,
+        problem.runs,
+        problem.seed
     );
     print_units(meta.units.as_ref());
     let m = &data.moments;

@@ -140,6 +140,40 @@ mod tests {
     }
 }
 
+/// The N initial masses of a run: each component (mass, number fraction)
+/// gets the whole part of its share N·f, and the particles left over go
+/// one each to the components of the largest remainders (ties to the
+/// later component), so every component is within one particle of its
+/// share and the count is N exactly. For the named starts (two components
+/// of ½, or one of 1) this is the rounding of every earlier run (which
+/// rounded the later components half up and gave the first the rest); a
+/// start of
+/// many small components (a spectrum) keeps its shape, where giving the
+/// rest to the first component would pile it on the smallest mass.
+pub fn initial_masses(components: &[(u64, f64)], particles: usize) -> Vec<u64> {
+    let shares: Vec<f64> = components
+        .iter()
+        .map(|&(_, f)| f * particles as f64)
+        .collect();
+    let mut counts: Vec<usize> = shares.iter().map(|s| s.floor() as usize).collect();
+    let placed: usize = counts.iter().sum();
+    let mut order: Vec<usize> = (0..components.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (ra, rb) = (shares[a] - shares[a].floor(), shares[b] - shares[b].floor());
+        rb.total_cmp(&ra).then(b.cmp(&a))
+    });
+    for &c in order.iter().take(particles.saturating_sub(placed)) {
+        counts[c] += 1;
+    }
+    let mut masses = Vec::with_capacity(particles);
+    // the components after the first, then the first: the order of every
+    // earlier run (it fixes which cluster a random index picks)
+    for c in (1..components.len()).chain(0..1) {
+        masses.extend(std::iter::repeat_n(components[c].0, counts[c]));
+    }
+    masses
+}
+
 /// Mean and standard error over runs of every output that all runs
 /// reached (any engine's runs: times, moments, s and binned counts).
 pub fn summarise(runs: &[Vec<RunOutput>]) -> Vec<OutputStats> {
@@ -185,15 +219,7 @@ pub fn run_ensemble(
         return Err(McError::Invalid("runs must be at least 1".into()));
     }
     let start = std::time::Instant::now();
-    // the initial masses: each component gets its share, the rounding
-    // remainder goes to the first
-    let mut masses = Vec::with_capacity(options.particles);
-    for &(m, frac) in components.iter().skip(1) {
-        let k = (frac * options.particles as f64).round() as usize;
-        masses.extend(std::iter::repeat_n(m, k));
-    }
-    let first = options.particles.saturating_sub(masses.len());
-    masses.extend(std::iter::repeat_n(components[0].0, first));
+    let masses = initial_masses(components, options.particles);
     let volume = options.particles as f64 / options.n0;
     let results: Vec<Result<RunResult, McError>> = (0..options.runs)
         .into_par_iter()

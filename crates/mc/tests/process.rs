@@ -262,3 +262,31 @@ fn a_peak_the_default_majorant_misses_stops_the_run_naming_it() {
     }
     assert!(err.to_string().contains("misses a peak"), "{err}");
 }
+
+/// The initial masses: N exactly, each component within one particle of
+/// its share N·f; the rods start of an odd N as every earlier run had it
+/// (the mass-2 half rounded up: 10 001 of 20 001); a start of many small
+/// components keeps them instead of piling the rest on the first.
+#[test]
+fn initial_masses_keep_every_share_within_one() {
+    use smolsed_mc::initial_masses;
+    let rods = initial_masses(&[(1, 0.5), (2, 0.5)], 20_001);
+    assert_eq!(rods.len(), 20_001);
+    assert_eq!(rods.iter().filter(|&&m| m == 2).count(), 10_001);
+    // a geometric spectrum over 400 masses, most shares below one particle
+    let q: f64 = 0.99;
+    let comps: Vec<(u64, f64)> = (0..400)
+        .map(|k| (k as u64 + 1, q.powi(k) * (1.0 - q) / (1.0 - q.powi(400))))
+        .collect();
+    let n = 1000;
+    let masses = initial_masses(&comps, n);
+    assert_eq!(masses.len(), n);
+    for &(m, f) in &comps {
+        let got = masses.iter().filter(|&&x| x == m).count() as f64;
+        assert!(
+            (got - f * n as f64).abs() < 1.0,
+            "mass {m}: {got} against {}",
+            f * n as f64
+        );
+    }
+}

@@ -26,6 +26,7 @@
 
 pub mod engines;
 mod error;
+pub mod named_start;
 pub mod options;
 pub mod physical;
 pub mod pipeline;

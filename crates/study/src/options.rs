@@ -749,10 +749,10 @@ run_options! {
         group: "Kernel",
         axis: true
     },
-    /// Initial condition: rods (equal numbers of masses 1 and 2) or monodisperse.
+    /// Initial condition: rods (equal numbers of masses 1 and 2), monodisperse, or a spectrum over the mass m (monomer units) made whole masses: exponential:MEAN (f ∝ e^(-m/MEAN)), gamma:SHAPE:MEAN (f ∝ m^(SHAPE-1) e^(-SHAPE m/MEAN)), lognormal:MEDIAN:SIGMA (SIGMA the width of ln m).
     init: String {
         engines: Engines::KERNEL,
-        kind: ValueKind::Name(&["rods", "monodisperse"]),
+        kind: ValueKind::Name(&["rods", "monodisperse", "exponential:MEAN", "gamma:SHAPE:MEAN", "lognormal:MEDIAN:SIGMA"]),
         default: DefaultValue::Rule("rods"),
         group: "Kernel"
     },

@@ -13,7 +13,8 @@ pub use crate::options::RunOptions;
 use crate::run_dir::KernelChoice;
 use serde::{Deserialize, Serialize};
 use smolsed_kernel::{BuiltinKernel, GridSpec, Outputs};
-use smolsed_ode::{Init, Method, Scheme, SolverOptions, SumMethod};
+pub use smolsed_ode::Init;
+use smolsed_ode::{Method, Scheme, SolverOptions, SumMethod};
 use smolsed_particles::Monomer;
 
 /// Default α: the paper's main case (fig. 2, 3).
@@ -310,11 +311,14 @@ impl KernelSetup {
         let init = match o.init.as_deref().unwrap_or("rods") {
             "rods" => Init::Rods,
             "monodisperse" => Init::Monodisperse,
-            other => {
-                return Err(usage(format!(
-                    "unknown init '{other}' (expected rods or monodisperse)"
-                )));
-            }
+            other => match crate::named_start::named_start(other)? {
+                Some(points) => Init::Points(points),
+                None => {
+                    return Err(usage(format!(
+                        "unknown init '{other}' (expected rods, monodisperse, exponential:MEAN, gamma:SHAPE:MEAN or lognormal:MEDIAN:SIGMA)"
+                    )));
+                }
+            },
         };
         if matches!(
             kernel,
