@@ -222,3 +222,71 @@ fn sampled_degrees_are_the_kernels_degrees() {
         );
     }
 }
+
+/// A kernel of 1 with a plateau of 101 on the whole masses 34–63: the
+/// default majorant samples each class box on a 9 × 9 grid (for (32, 64]
+/// the masses 33, 36.875, …, 64, whole only at the ends), so it bounds the
+/// kernel at 1.5 there; the run must stop with `BoundViolated` the first
+/// time such a pair is proposed, not sample a biased process.
+#[derive(Debug)]
+struct Plateau;
+
+impl Kernel for Plateau {
+    fn rate(&self, x: f64, y: f64) -> f64 {
+        let inside = |m: f64| m.fract() == 0.0 && (34.0..=63.0).contains(&m);
+        if inside(x) && inside(y) { 101.0 } else { 1.0 }
+    }
+    fn name(&self) -> &str {
+        "plateau"
+    }
+}
+
+#[test]
+fn a_peak_the_default_majorant_misses_stops_the_run_naming_it() {
+    let kernel: Arc<dyn Kernel> = Arc::new(Plateau);
+    assert_eq!(kernel.bound((33.0, 64.0), (33.0, 64.0)), 1.5);
+    let rng = Xoshiro256PlusPlus::seed_from_u64(1);
+    let mut p = Process::new(kernel, &vec![1; 20_000], 20_000.0, rng);
+    let err = p
+        .run(&Outputs::Times(vec![20.0, 60.0]), &grid(), 100, |_| {})
+        .unwrap_err();
+    match &err {
+        McError::BoundViolated { x, y, value, bound } => {
+            assert!(
+                (34.0..=63.0).contains(x) && (34.0..=63.0).contains(y),
+                "{err}"
+            );
+            assert_eq!((*value, *bound), (101.0, 1.5));
+        }
+        other => panic!("not a bound violation: {other}"),
+    }
+    assert!(err.to_string().contains("misses a peak"), "{err}");
+}
+
+/// The initial masses: N exactly, each component within one particle of
+/// its share N·f; the rods start of an odd N as every earlier run had it
+/// (the mass-2 half rounded up: 10 001 of 20 001); a start of many small
+/// components keeps them instead of piling the rest on the first.
+#[test]
+fn initial_masses_keep_every_share_within_one() {
+    use smolsed_mc::initial_masses;
+    let rods = initial_masses(&[(1, 0.5), (2, 0.5)], 20_001);
+    assert_eq!(rods.len(), 20_001);
+    assert_eq!(rods.iter().filter(|&&m| m == 2).count(), 10_001);
+    // a geometric spectrum over 400 masses, most shares below one particle
+    let q: f64 = 0.99;
+    let comps: Vec<(u64, f64)> = (0..400)
+        .map(|k| (k as u64 + 1, q.powi(k) * (1.0 - q) / (1.0 - q.powi(400))))
+        .collect();
+    let n = 1000;
+    let masses = initial_masses(&comps, n);
+    assert_eq!(masses.len(), n);
+    for &(m, f) in &comps {
+        let got = masses.iter().filter(|&&x| x == m).count() as f64;
+        assert!(
+            (got - f * n as f64).abs() < 1.0,
+            "mass {m}: {got} against {}",
+            f * n as f64
+        );
+    }
+}
