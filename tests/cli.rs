@@ -326,3 +326,51 @@ fn a_named_spectrum_starts_each_mean_field_engine() {
         common::assert_one_line_refusal(&o, "init", &bad);
     }
 }
+
+/// The README's exit codes are the ones the commands give: 0 for a run,
+/// 2 for bad input, 1 for a run that cannot be computed (a kernel that gels
+/// instantly on an uncapped grid), 3 for a Monte Carlo that stops before
+/// its last output (130 for an interrupt: the Ctrl-C tests).
+#[test]
+fn the_readme_exit_codes_are_the_commands() {
+    let readme =
+        std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+            .unwrap();
+    let line = readme.replace('\n', " ");
+    assert!(
+        line.contains("Exit codes: 0 done, 1 numerical failure or I/O, 2 bad input, 3 incomplete, 130 interrupted."),
+        "the README's exit codes changed"
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let cases: [(&[&str], i32); 4] = [
+        (&["run", "--s-values", "20", "--out", "a"], 0),
+        (&["run", "--alpha", "-1", "--out", "b"], 2),
+        (
+            &["run", "--alpha", "0.75", "--s-values", "5", "--out", "c"],
+            1,
+        ),
+        (
+            &[
+                "mc",
+                "--particles",
+                "1000",
+                "--runs",
+                "1",
+                "--times",
+                "1,100000",
+                "--out",
+                "d",
+            ],
+            3,
+        ),
+    ];
+    for (args, code) in cases {
+        let o = smolsed(tmp.path(), args);
+        assert_eq!(
+            o.status.code(),
+            Some(code),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}
