@@ -149,6 +149,9 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
         (&["--alpha", "0.5"], "can never be reached"),
         (&["--rtol", "0"], "rtol"),
         (&["--atol", "-1"], "atol"),
+        // n0 within 1e±150 (the default atol underflowed at 1e-320)
+        (&["--n0", "1e-320"], "n0 = 1e-320 is outside"),
+        (&["--n0", "1e151"], "n0 = 1e151 is outside"),
         // one threshold, the integrator's: at most 1e-5 × n0
         (&["--atol", "1e-4"], "give atol at most 1e-5 × n0"),
         (&["--atol", "1"], "give atol at most 1e-5 × n0"),

@@ -130,6 +130,9 @@ fn mc_bad_input_gets_one_line_exit_2_and_writes_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let cases: &[(&[&str], &str)] = &[
         (&["--particles", "0"], "particles"),
+        // it once returned t = 0 and M0/n0 = 0.96 at s = 20 with exit 0
+        (&["--n0", "1e306"], "n0 = 1e306 is outside"),
+        (&["--n0", "1e-305"], "n0 = 1e-305 is outside"),
         (&["--particles", "-5"], "particles"),
         (&["--runs", "0"], "runs"),
         (&["--runs", "-1"], "runs"),

@@ -324,6 +324,8 @@ def theory(alpha: float, df: Optional[float] = None) -> Theory:
     for name, value in (("alpha", alpha), ("df", df)):
         if isinstance(value, (bool, np.bool_)):
             raise TypeError(f"{name} must be a number, got {value!r}")
+        if isinstance(value, complex) or np.iscomplexobj(value):
+            raise TypeError(f"{name} must be a real number, got {value!r}")
         if value is not None and np.ndim(value) > 0:
             raise TypeError(f"{name} must be a number, got an array of shape {np.shape(value)}"
                             " (for many values, call theory once per value)")

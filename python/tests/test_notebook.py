@@ -500,6 +500,8 @@ def test_numpy_arrays_are_the_lists_they_hold():
     assert smolsed.run(alpha=np.array(0.6), s_values=[20]).moments["s"][0] == 20.0
     with pytest.raises(TypeError, match="alpha must be a number, got an array"):
         smolsed.theory(np.array([0.5, 0.6]))
+    with pytest.raises(TypeError, match="alpha must be a real number"):
+        smolsed.theory(0.6 + 0j)
     # a value of no option type names its option
     with pytest.raises(TypeError, match="^n0: expected a number"):
         smolsed.run(n0=1 + 0j)

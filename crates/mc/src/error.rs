@@ -18,7 +18,7 @@ pub enum McError {
     /// mass (a gel: the mean-field moments M2 and above diverge at a finite
     /// time, and the finite system's largest cluster takes the excess).
     #[error(
-        "the kernel gels: by t = {t:.6} one cluster holds {share:.1}% of the mass (mass {largest}, against a weight-average s = {sol_s:.4e} of the rest), before the output {target}; the mean-field moments diverge at a finite time there (as for K = xy at t = 1/n0), so the outputs past it describe the finite system's gel, not the rate equations: ask for earlier outputs"
+        "the kernel gels: by t = {t:.6} one cluster holds {share:.1}% of the mass (mass {largest}, against a weight-average s = {sol_s:.4e} of the rest), before the output {target}; the mean-field moments diverge at a finite time there (as for K = xy, whose M2 diverges at t = 1/M2(0)), so the outputs past it describe the finite system's gel, not the rate equations: ask for earlier outputs"
     )]
     Gelation {
         t: f64,

@@ -45,9 +45,17 @@ struct Spectrum {
 }
 
 /// The parameters of `name:a[:b]`, each finite and positive.
+/// Its mass parameter (the mean or median) must be at least 1: masses
+/// below ½ do not exist, so a smaller one would be a nearly monodisperse
+/// start whose mean is not the one asked for.
 fn parameters(text: &str, name: &str, count: usize, what: &str) -> Result<Vec<f64>> {
     let parts: Vec<&str> = text.split(':').skip(1).collect();
     let values: Vec<f64> = parts.iter().filter_map(|p| p.trim().parse().ok()).collect();
+    let example = match name {
+        "exponential" => "exponential:20",
+        "gamma" => "gamma:2:20",
+        _ => "lognormal:20:0.5",
+    };
     if parts.len() != count
         || values.len() != count
         || values.iter().any(|v| !(v.is_finite() && *v > 0.0))
@@ -55,11 +63,20 @@ fn parameters(text: &str, name: &str, count: usize, what: &str) -> Result<Vec<f6
         return Err(invalid(
             "init",
             format!(
-                "{name} takes {what}, each a finite number > 0 (for example {name}:{}), got '{text}'",
-                match count {
-                    1 => "20".to_string(),
-                    _ => "2:20".to_string(),
-                }
+                "{name} takes {what}, each a finite number > 0 (for example {example}), got '{text}'"
+            ),
+        ));
+    }
+    let mass = if name == "gamma" {
+        values[1]
+    } else {
+        values[0]
+    };
+    if mass < 1.0 {
+        return Err(invalid(
+            "init",
+            format!(
+                "'{text}': its mass {mass} is below the monomer's 1: masses below ½ do not exist, so the start would be nearly all monomers (use monodisperse, or a mass ≥ 1)"
             ),
         ));
     }
@@ -168,7 +185,7 @@ mod tests {
     /// quadrature matches it to 10⁻¹², and gamma with shape 1 is it.
     #[test]
     fn the_exponential_start_is_its_closed_form() {
-        for mu in [0.7, 5.0, 80.0] {
+        for mu in [1.0, 5.0, 80.0] {
             let q = (-1.0f64 / mu).exp();
             let p = named_start(&format!("exponential:{mu}")).unwrap().unwrap();
             let g = named_start(&format!("gamma:1:{mu}")).unwrap().unwrap();
@@ -218,6 +235,7 @@ mod tests {
         for bad in [
             "exponential",
             "exponential:-1",
+            "exponential:0.1",
             "gamma:2",
             "gamma:0:5",
             "lognormal:3:nan",

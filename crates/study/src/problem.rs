@@ -224,7 +224,7 @@ impl KernelSetup {
             Some(points) => Self::init_points(o, points, cloud.is_some())?,
             None => (
                 Self::init(o, &kernel)?,
-                finite_positive("n0", o.n0.unwrap_or(1.0))?,
+                n0_in_range(finite_positive("n0", o.n0.unwrap_or(1.0))?)?,
             ),
         };
         let bins_per_decade = o.bins_per_decade.unwrap_or(DEFAULT_BINS_PER_DECADE);
@@ -365,7 +365,7 @@ impl KernelSetup {
                 ));
             }
         }
-        let n0 = finite_positive("n0", points.iter().map(|p| p.1).sum())?;
+        let n0 = n0_in_range(finite_positive("n0", points.iter().map(|p| p.1).sum())?)?;
         let fractions = points.iter().map(|&(m, n)| (m, n / n0)).collect();
         Ok((Init::Points(fractions), n0))
     }
@@ -475,6 +475,28 @@ pub fn instant_gelation(kernel: &KernelChoice) -> Option<String> {
             "alpha = {alpha}{of}, d_f = {df:.4} give nu = max(alpha + 1/d_f, 2/d_f) = {nu:.4} > 1: the mean-field equations gel instantly (Van Dongen 1987)"
         )
     })
+}
+
+/// The range of total numbers n0 a run takes: the rates grow as n0² and
+/// the moments as n0, so beyond 10^±150 they leave the range of a double
+/// (the ODE's rates overflow from n0 ≈ 10¹⁵⁵, the Monte Carlo's times and
+/// moments from 10³⁰⁶ and its rates underflow below 10⁻³⁰⁵, its tolerance
+/// 10⁻¹² n0 below 10⁻³¹²); the equations are the same at any n0 up to the
+/// time unit, so nothing is lost by the limit.
+pub const N0_RANGE: (f64, f64) = (1e-150, 1e150);
+
+/// `n0` if within [`N0_RANGE`], else a refusal naming it.
+fn n0_in_range(n0: f64) -> Result<f64> {
+    if n0 < N0_RANGE.0 || n0 > N0_RANGE.1 {
+        return Err(invalid(
+            "n0",
+            format!(
+                "= {n0:e} is outside [{:e}, {:e}]: the rates (∝ n0²) and moments would leave the floating-point range; the equations are the same at any n0 up to the time unit (n -> c n, t -> t / c), so an n0 near 1 gives the same run",
+                N0_RANGE.0, N0_RANGE.1
+            ),
+        ));
+    }
+    Ok(n0)
 }
 
 /// A validated problem of the rate equations: every parameter after
