@@ -303,7 +303,7 @@ impl Schedule {
                 .push(snapshot(&run.sys, run.state.t, &run.state.y, mass0));
             self.next += 1;
         }
-        check_underflow(run)?;
+        check_rate_range(run)?;
         let (sys, y) = (&run.sys, &run.state.y);
         if let Some(target) = self.next_s()
             && run.state.f.iter().all(|&v| v == 0.0)
@@ -545,7 +545,7 @@ fn check_method(method: Method, sys: &Sectional) -> Result<(), OdeError> {
 /// has non-zero rates (the rates are quadratic in the counts, so they
 /// scale as M0²). A zero rate at unit scale is a kernel that vanishes on
 /// the start ([`OdeError::NoEvolution`] if an s-value is asked for).
-fn check_underflow(run: &mut Integrator<'_>) -> Result<(), OdeError> {
+fn check_rate_range(run: &mut Integrator<'_>) -> Result<(), OdeError> {
     let largest = |f: &[f64]| f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let top = largest(&run.state.f);
     let overflow = !top.is_finite() || run.state.f.iter().any(|v| !v.is_finite());
