@@ -13,7 +13,8 @@ use smolsed_report::validate::CASES;
 /// others: the two halves of the quick validation.
 const WITH_PARTICLE_SCAN: &str =
     "ode-vs-mc,df-alpha,tau-alpha,phi-shape,aspect,rods-rosettes,appendix,tau-s";
-const WITHOUT: &str = "exact,convergence,finite-size,bell,alpha-above-two-thirds";
+const WITHOUT: &str =
+    "exact,convergence,finite-size,bell,alpha-above-two-thirds,alpha-below-half,asymptote";
 
 fn quick_validation_holds(names: &str) {
     let tmp = tempfile::tempdir().unwrap();
@@ -85,8 +86,9 @@ fn quick_validation_holds(names: &str) {
             }
         }
         // at quick size (30 000 rods to s = 100) no particle d_f and no τ
-        // of df-alpha and tau-alpha holds: each is a recorded known failure
-        if !["df-alpha", "tau-alpha"].contains(case) {
+        // of df-alpha and tau-alpha holds, nor d_f = 2 below α = ½ (2.15–2.46
+        // there): each is a recorded known failure
+        if !["df-alpha", "tau-alpha", "alpha-below-half"].contains(case) {
             assert!(held > 0, "{case}: no judged claim holds");
         }
     }

@@ -12,7 +12,7 @@ use std::path::PathBuf;
 /// Flags of `smolsed validate`.
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
-    /// A case (exact, convergence, ode-vs-mc, df-alpha, tau-alpha, phi-shape, aspect, rods-rosettes, appendix, tau-s, finite-size, bell, alpha-above-two-thirds), several separated by commas, or all.
+    /// A case (exact, convergence, ode-vs-mc, df-alpha, tau-alpha, phi-shape, aspect, rods-rosettes, appendix, tau-s, finite-size, bell, alpha-above-two-thirds, alpha-below-half, asymptote), several separated by commas, or all.
     pub name: String,
     /// Reduced sizes (what CI runs, seconds for all cases).
     #[arg(long)]

@@ -162,10 +162,21 @@ impl Scan {
             bins_per_decade,
             monomers,
         } = axes;
-        if let Some(a) = alpha.iter().find(|a| !(**a > 0.0 && **a <= 1.0)) {
+        // the particles take α = 0 (v = 1/R_g); the kernels need α > 0
+        let lowest = if engine == Engine::Particles {
+            0.0
+        } else {
+            f64::MIN_POSITIVE
+        };
+        if let Some(a) = alpha.iter().find(|a| !(**a >= lowest && **a <= 1.0)) {
+            let range = if engine == Engine::Particles {
+                "[0, 1]"
+            } else {
+                "(0, 1]"
+            };
             return Err(crate::invalid(
                 "alpha",
-                format!("values must lie in (0, 1], got {a}"),
+                format!("values must lie in {range}, got {a}"),
             ));
         }
         if engine == Engine::Particles && (df.is_some() || bins_per_decade.is_some()) {

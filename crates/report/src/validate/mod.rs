@@ -48,7 +48,7 @@ pub struct Case {
 }
 
 /// The cases, in the order `all` runs them: the only list of them.
-pub const CASES: [Case; 13] = [
+pub const CASES: [Case; 15] = [
     Case {
         name: "exact",
         run: cases::exact::exact,
@@ -100,6 +100,14 @@ pub const CASES: [Case; 13] = [
     Case {
         name: "alpha-above-two-thirds",
         run: cases::alpha_above::alpha_above_two_thirds,
+    },
+    Case {
+        name: "alpha-below-half",
+        run: cases::alpha_below::alpha_below_half,
+    },
+    Case {
+        name: "asymptote",
+        run: cases::asymptote::asymptote,
     },
 ];
 

@@ -8,10 +8,16 @@ const ROD_ALPHAS: [f64; 3] = [0.7, 0.8, 0.9];
 /// The runs of every point: quick 30 000 rods × 2 to s = 100 (seconds);
 /// full 250 000 × 4 to s = 1600 (the four runs the bootstrap of d_f needs).
 fn options(quick: bool, monomer: &str) -> RunOptions {
+    regime_options(quick, 250_000, monomer)
+}
+
+/// The runs of every point of a regime case: quick 30 000 rods × 2 to
+/// s = 100; full `full_monomers` × 4 to s = 1600.
+pub(crate) fn regime_options(quick: bool, full_monomers: i64, monomer: &str) -> RunOptions {
     let (monomers, runs, s_values) = if quick {
         (30_000, 2, vec![20.0, 50.0, 100.0])
     } else {
-        (250_000, 4, vec![20.0, 50.0, 150.0, 400.0, 1600.0])
+        (full_monomers, 4, vec![20.0, 50.0, 150.0, 400.0, 1600.0])
     };
     RunOptions {
         monomers: Some(monomers),
@@ -28,8 +34,9 @@ fn options(quick: bool, monomer: &str) -> RunOptions {
 /// cluster's share of a run's mass at the last s (a runaway would take a
 /// share that does not fall with the system's size), reported.
 pub(crate) fn alpha_above_two_thirds(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
-    let rods = above_scan(ctx, "rods", &ROD_ALPHAS)?;
-    let mixed = above_scan(ctx, "mixed", &[1.0])?;
+    const CASE: &str = "alpha-above-two-thirds";
+    let rods = regime_scan(ctx, CASE, &ROD_ALPHAS, options(ctx.quick, "rods"))?;
+    let mixed = regime_scan(ctx, CASE, &[1.0], options(ctx.quick, "mixed"))?;
     let mut points: Vec<(f64, &str, PathBuf)> = ROD_ALPHAS
         .iter()
         .map(|&a| (a, "rods", rods.join(format!("alpha-{a:.3}"))))
@@ -37,7 +44,11 @@ pub(crate) fn alpha_above_two_thirds(ctx: &Ctx, res: &Path) -> Result<Vec<Verdic
     points.push((1.0, "mixed", mixed.join("alpha-1.000")));
     let mut out = Vec::new();
     for (a, monomer, dir) in &points {
-        out.extend(above_verdicts(*a, monomer, dir)?);
+        let theory = format!(
+            "theory (α > ⅔): d_f = {:.0}",
+            smolsed_kernel::self_consistent_df(*a)
+        );
+        out.extend(regime_verdicts(CASE, *a, monomer, dir, &theory)?);
         plot(dir, &[])?;
         keep_figure_as(dir, "local_df", res, &format!("local_df_alpha_{a:.2}"))?;
     }
@@ -112,25 +123,39 @@ fn no_runaway(ctx: &Ctx) -> Result<Verdict> {
     .judged(a - b > 3.0 * sigma))
 }
 
-/// The scan of `monomer` over `alphas`; its directory.
-fn above_scan(ctx: &Ctx, monomer: &str, alphas: &[f64]) -> Result<PathBuf> {
+/// The scan over `alphas` with `options` (whose monomer names the scan's
+/// directory under the case's); its directory.
+pub(crate) fn regime_scan(
+    ctx: &Ctx,
+    case: &str,
+    alphas: &[f64],
+    options: RunOptions,
+) -> Result<PathBuf> {
+    let monomer = options.monomer.clone().unwrap_or_else(|| "rods".into());
     let scan = Scan::new(
         Engine::Particles,
         Axes::alpha(alphas.to_vec()),
-        options(ctx.quick, monomer),
+        options,
         Windows::default(),
         None,
     )?;
-    let dir = ctx.work_dir(&format!("alpha-above-two-thirds/{monomer}"));
+    let dir = ctx.work_dir(&format!("{case}/{monomer}"));
     std::fs::create_dir_all(&ctx.work).io(|| format!("cannot create {}", ctx.work.display()))?;
     scan_into(&scan, &dir)?;
     Ok(dir)
 }
 
-/// d_f at the large-mass end of one point against the theory's 3 (its
-/// error the bootstrap, or the residuals with fewer than four runs, and
-/// the window shift together), and the largest cluster's share, reported.
-fn above_verdicts(a: f64, monomer: &str, dir: &Path) -> Result<[Verdict; 2]> {
+/// d_f at the large-mass end of one point of `case` against eq. 11's
+/// max[2, 1/(1 − α)] (its error the bootstrap, or the residuals with fewer
+/// than four runs, and the window shift together; `reference` the text the
+/// table shows), and the largest cluster's share, reported.
+pub(crate) fn regime_verdicts(
+    case: &str,
+    a: f64,
+    monomer: &str,
+    dir: &Path,
+    reference: &str,
+) -> Result<[Verdict; 2]> {
     let theory = smolsed_kernel::self_consistent_df(a);
     let file = dir.join("exponents.json");
     let e = json(&file)?;
@@ -140,7 +165,7 @@ fn above_verdicts(a: f64, monomer: &str, dir: &Path) -> Result<[Verdict; 2]> {
     let total = err.hypot(sys);
     let s = num(&e, "s", &file)?;
     let df_v = claim(
-        "alpha-above-two-thirds",
+        case,
         format!("alpha={a:.3}/df"),
         format!(
             "particles ({monomer}) α = {a}, {} runs to s = {s:.0}: d_f over m ∈ [{:.0}, {:.0}] (large-mass end)",
@@ -149,7 +174,7 @@ fn above_verdicts(a: f64, monomer: &str, dir: &Path) -> Result<[Verdict; 2]> {
             w[1].as_f64().unwrap_or(f64::NAN)
         ),
     )
-    .reference(format!("theory (α > ⅔): d_f = {theory:.0}"), Some(theory))
+    .reference(reference, Some(theory))
     .ours(
         format!("{df:.3} ± {err:.3} (fit) ± {sys:.3} (window)"),
         df,
@@ -164,7 +189,7 @@ fn above_verdicts(a: f64, monomer: &str, dir: &Path) -> Result<[Verdict; 2]> {
     .judged((df - theory).abs() <= 0.1);
     let largest = num(&e, "largest_fraction", &file)?;
     let largest_v = claim(
-        "alpha-above-two-thirds",
+        case,
         format!("alpha={a:.3}/largest"),
         format!(
             "particles ({monomer}) α = {a}: the largest cluster's share of a run's mass at s = {s:.0}"

@@ -3,7 +3,7 @@ use crate::validate::prelude::*;
 /// The sizes of the finite-size study and the runs of each: at least 10⁶
 /// rods per size and four runs, for the run bootstrap that places the d_f
 /// window (`smolsed_analysis::BOOTSTRAP_MIN_RUNS`).
-fn finite_sizes(quick: bool) -> Vec<(u64, i64)> {
+pub(crate) fn finite_sizes(quick: bool) -> Vec<(u64, i64)> {
     if quick {
         vec![(31_250, 2), (125_000, 2)]
     } else {
@@ -47,7 +47,7 @@ pub(crate) fn finite_size(ctx: &Ctx, res: &Path) -> Result<Vec<Verdict>> {
 
 /// The scan of one size `n` (× `runs`) over `alphas`, to s = n / 625 at
 /// s_last × (1/20, 1/8, 3/8, 1); its directory.
-fn size_scan(ctx: &Ctx, alphas: &[f64], n: u64, runs: i64) -> Result<PathBuf> {
+pub(crate) fn size_scan(ctx: &Ctx, alphas: &[f64], n: u64, runs: i64) -> Result<PathBuf> {
     let s_last = n as f64 / RODS_PER_S;
     let s_values: Vec<f64> = [0.05, 0.125, 0.375, 1.0]
         .iter()

@@ -2,8 +2,10 @@
 //! judges it and draws the figures behind its verdicts.
 
 pub(crate) mod alpha_above;
+pub(crate) mod alpha_below;
 pub(crate) mod appendix;
 pub(crate) mod aspect;
+pub(crate) mod asymptote;
 pub(crate) mod bell;
 pub(crate) mod convergence;
 pub(crate) mod df_alpha;
