@@ -64,7 +64,7 @@
 //! estimate sends none.
 //!
 //! The tests compare the fft sums with the direct ones bin by bin, far tail
-//! included (`crates/ode/tests/discrete.rs`).
+//! included (`crates/ode/tests/integration/discrete.rs`).
 
 use realfft::RealFftPlanner;
 use realfft::num_complex::Complex;

@@ -3,8 +3,7 @@
 //! crossover kernel's ODE and Monte Carlo agree, every cloud option refuses
 //! bad values in one line.
 
-mod common;
-use common::{assert_one_line_refusal, assert_refused, smolsed};
+use crate::common::{assert_one_line_refusal, assert_refused, smolsed};
 use serde_json::Value;
 use std::path::Path;
 

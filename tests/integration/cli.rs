@@ -2,8 +2,7 @@
 //! contract, and the answer to bad input (one line, exit code 2, nothing
 //! written).
 
-mod common;
-use common::smolsed;
+use crate::common::smolsed;
 use std::process::Output;
 
 fn stderr(o: &Output) -> String {
@@ -179,7 +178,7 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
             "diffsed kernel only",
         ),
     ];
-    common::assert_refused(tmp.path(), "run", cases);
+    crate::common::assert_refused(tmp.path(), "run", cases);
 }
 
 /// `--force` into a directory that was analysed and plotted leaves only the
@@ -326,7 +325,7 @@ fn a_named_spectrum_starts_each_mean_field_engine() {
     assert!((r[2] / mean - 1.0).abs() < 5e-3, "{r:?} against {mean}");
     for bad in ["exponential:-3", "gamma:2", "lognormal:10:0", "weibull:2"] {
         let o = smolsed(tmp.path(), &["run", "--init", bad, "--out", "never"]);
-        common::assert_one_line_refusal(&o, "init", &bad);
+        crate::common::assert_one_line_refusal(&o, "init", &bad);
     }
 }
 

@@ -2,8 +2,7 @@
 //! merged equals the scan run whole; a scan run again skips finished points
 //! and redoes half-written ones; bad input is refused.
 
-mod common;
-use common::smolsed;
+use crate::common::smolsed;
 use std::path::Path;
 
 const SCAN: [&str; 7] = [
@@ -123,7 +122,7 @@ fn three_shards_merged_equal_the_whole_scan() {
         args.extend(shards);
         args.extend(["--out", "refused"]);
         let o = smolsed(tmp.path(), &args);
-        common::assert_one_line_refusal(&o, needle, &shards);
+        crate::common::assert_one_line_refusal(&o, needle, &shards);
         assert!(
             !tmp.path().join("refused").exists(),
             "{shards:?} wrote output"
@@ -198,7 +197,7 @@ fn scan_bad_input_gets_one_line_exit_2() {
         full.extend(args.iter().copied());
         full.extend(["--out", "never"]);
         let o = smolsed(tmp.path(), &full);
-        common::assert_one_line_refusal(&o, needle, &args);
+        crate::common::assert_one_line_refusal(&o, needle, &args);
         assert!(!tmp.path().join("never").exists(), "{args:?} wrote output");
     }
 }

@@ -4,8 +4,7 @@
 //! error and 95% at two, and the local d_f of `local_df` must scatter as its
 //! stated error says. An error bar inflated or shrunk by a factor 1.5 fails.
 
-mod common;
-use common::Rng;
+use crate::common::Rng;
 use smolsed_analysis::{ClusterRecord, bin_by_mass, fit_df, local_df};
 
 const DF: f64 = 2.2;

@@ -5,8 +5,7 @@
 //! run-bootstrap error of the local d_f against the scatter of
 //! independent data sets, and the largest cluster's share.
 
-mod common;
-use common::Rng;
+use crate::common::Rng;
 use smolsed_analysis::{
     ClusterRecord, DF_MIN_BIN_CLUSTERS, DF_WINDOW_BINS, ScalingPoint, Window, asymptotic_df_window,
     bin_by_mass, fit_df_asymptotic, fit_tau_pooled, largest_fraction, local_df, local_df_bootstrap,

@@ -1,8 +1,7 @@
 //! Each integrator's order of convergence on a smooth problem, and the
 //! driver's stop conditions, grid growth and work counters.
 
-mod common;
-use common::*;
+use crate::common::*;
 use smolsed_kernel::{BuiltinKernel, GridSpec, MassGrid};
 use smolsed_ode::tableau::{DORMAND_PRINCE_54, RODAS4};
 use smolsed_ode::{

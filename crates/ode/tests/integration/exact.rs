@@ -1,8 +1,7 @@
 //! The rate equations against the exact solutions of the constant, sum and
 //! product kernels (ARCHITECTURE.md), on the fully discrete grid and on hybrid grids.
 
-mod common;
-use common::*;
+use crate::common::*;
 use smolsed_kernel::GridSpec;
 use smolsed_ode::{Init, Method, Outputs};
 
@@ -284,7 +283,7 @@ fn within(d: &Difference, alpha: f64, bounds: [f64; 5]) {
 /// 2.8e-2 where they hold 1e-6 (the far tail); M2 = s M1 at an s-value, so
 /// its difference is the reference's lost mass, 8.0e-7; 3.1e-8. The bounds
 /// are 3–5 times these. The full comparison, to s = 400 on 16 384 masses:
-/// `cargo test --profile ci -p smolsed-ode --test exact -- --ignored`.
+/// `cargo test --profile ci -p smolsed-ode --test integration exact:: -- --ignored`.
 #[test]
 fn diffsed_hybrid_grid_matches_the_discrete_system_at_s_100() {
     use rayon::prelude::*;
@@ -306,7 +305,7 @@ fn diffsed_hybrid_grid_matches_the_discrete_system_at_s_100() {
 /// −5.6e-4, counts 2.4e-3; 2.1e-3 and 4.1e-2; 3.2e-2, M2 8.4e-7; 3.1e-8.
 /// The bounds are 3–5 times these.
 #[test]
-#[ignore = "minutes: cargo test --profile ci -p smolsed-ode --test exact -- --ignored"]
+#[ignore = "minutes: cargo test --profile ci -p smolsed-ode --test integration exact:: -- --ignored"]
 fn diffsed_hybrid_grid_matches_the_discrete_system_to_s_400() {
     use rayon::prelude::*;
     let cases = [

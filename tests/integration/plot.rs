@@ -1,8 +1,7 @@
 //! `smolsed plot`: every figure as PNG, SVG and the CSV of what is drawn,
 //! for run and scan directories; bad input refused.
 
-mod common;
-use common::smolsed;
+use crate::common::smolsed;
 use std::path::Path;
 
 fn assert_figure(dir: &Path, name: &str) -> String {
@@ -135,6 +134,6 @@ fn plot_refuses_what_it_cannot_draw() {
         ),
     ] {
         let o = smolsed(tmp.path(), &args);
-        common::assert_one_line_refusal(&o, needle, &args);
+        crate::common::assert_one_line_refusal(&o, needle, &args);
     }
 }

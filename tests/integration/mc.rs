@@ -1,7 +1,6 @@
 //! `smolsed mc`: agreement with `smolsed run`, reproducibility, bad input.
 
-mod common;
-use common::smolsed_with_threads as smolsed;
+use crate::common::smolsed_with_threads as smolsed;
 use std::path::Path;
 
 fn csv(path: &Path) -> Vec<Vec<f64>> {
@@ -149,7 +148,7 @@ fn mc_bad_input_gets_one_line_exit_2_and_writes_nothing() {
         (&["--s-values", "1.0"], "below the initial s"),
         (&["--init", "monodisperse"], "never evolves"),
     ];
-    common::assert_refused(tmp.path(), "mc", cases);
+    crate::common::assert_refused(tmp.path(), "mc", cases);
     // the run command refuses the Monte Carlo's flags
     let o = smolsed(
         tmp.path(),

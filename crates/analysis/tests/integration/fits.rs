@@ -4,8 +4,7 @@
 //! data gets, and the tail fit's standard errors against the scatter of
 //! fits to independent synthetic data sets.
 
-mod common;
-use common::Rng;
+use crate::common::Rng;
 use smolsed_analysis::{
     AnalysisError, ClusterRecord, ScalingPoint, Window, bin_by_mass, collapse_spread,
     cumulative_tail, fit_df, fit_line, fit_tail, local_slopes,

@@ -2,8 +2,7 @@
 //! are refused, damaged or mixed run directories are refused or their fits
 //! absent with the reason, and the documented units hold.
 
-mod common;
-use common::{assert_one_line_refusal, assert_refused, smolsed};
+use crate::common::{assert_one_line_refusal, assert_refused, smolsed};
 use serde_json::Value;
 use std::path::Path;
 

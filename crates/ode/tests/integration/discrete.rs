@@ -5,8 +5,7 @@
 //! the fft run against the direct run and the pair tables, the Jacobian
 //! against finite differences, and the size guards.
 
-mod common;
-use common::*;
+use crate::common::*;
 use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
 use smolsed_ode::{
     ACTIVE_MIN, FFT_ESTIMATE_MARGIN, FFT_NUMBER_FLOOR, FFT_RELATIVE_BOUND, FFT_TOLERANCE_FRACTION,

@@ -4,8 +4,7 @@
 //! in its band — the particle claims included, none excused — and every
 //! case but the particles' d_f and τ has a judged claim that holds.
 
-mod common;
-use common::smolsed;
+use crate::common::smolsed;
 
 use smolsed_report::validate::CASES;
 

@@ -5,8 +5,7 @@
 //! problem with a known solution, with its error estimate against the true
 //! error of the embedded solution.
 
-mod common;
-use common::*;
+use crate::common::*;
 use smolsed_kernel::{BinKind, GridSpec, Kernel};
 use smolsed_ode::tableau::{DORMAND_PRINCE_54, RODAS4};
 use smolsed_ode::{

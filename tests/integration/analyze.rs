@@ -1,8 +1,7 @@
 //! `smolsed analyze` on real solver output against the exact scaling
 //! functions, and `smolsed theory` against the closed forms.
 
-mod common;
-use common::smolsed;
+use crate::common::smolsed;
 use std::path::Path;
 
 fn exponents(dir: &Path) -> serde_json::Value {
@@ -105,7 +104,7 @@ fn analyze_refuses_data_that_cannot_support_a_fit() {
         let mut full = vec!["analyze", "three"];
         full.extend(args);
         let o = smolsed(tmp.path(), &full);
-        common::assert_one_line_refusal(&o, needle, &full);
+        crate::common::assert_one_line_refusal(&o, needle, &full);
     }
 }
 
@@ -234,7 +233,7 @@ fn cluster_records_give_the_fractal_dimension() {
         }
     }
     std::fs::write(tmp.path().join("p/clusters.csv"), csv).unwrap();
-    common::forget_digests(&tmp.path().join("p"));
+    crate::common::forget_digests(&tmp.path().join("p"));
     let o = smolsed(tmp.path(), &["analyze", "p", "--df-window", "32:4096"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let e = exponents(&tmp.path().join("p"));
@@ -282,7 +281,7 @@ fn impossible_data_is_refused_by_row_and_column() {
         lines[7] = cols.join(",");
         std::fs::write(tmp.path().join("d/distribution.csv"), lines.join("\n")).unwrap();
         let o = smolsed(tmp.path(), &["analyze", "d"]);
-        common::assert_one_line_refusal(&o, &format!("row 7, column {column}"), &bad);
+        crate::common::assert_one_line_refusal(&o, &format!("row 7, column {column}"), &bad);
         assert!(String::from_utf8_lossy(&o.stderr).contains("distribution.csv"));
     }
     std::fs::write(tmp.path().join("d/distribution.csv"), &dist).unwrap();

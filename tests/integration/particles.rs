@@ -1,7 +1,6 @@
 //! `smolsed particles`: files, reproducibility, bad input.
 
-mod common;
-use common::{assert_refused, smolsed, smolsed_with_threads};
+use crate::common::{assert_refused, smolsed, smolsed_with_threads};
 
 #[test]
 fn particle_runs_are_reproducible_and_complete() {
@@ -263,7 +262,7 @@ fn resume_refuses_what_it_cannot_continue() {
         let mut full = vec!["particles"];
         full.extend(args.iter().copied());
         let o = smolsed(tmp.path(), &full);
-        common::assert_one_line_refusal(&o, needle, &args);
+        crate::common::assert_one_line_refusal(&o, needle, &args);
     }
 }
 

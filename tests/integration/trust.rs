@@ -1,8 +1,7 @@
 //! Every fit says whether it can be trusted; a fit that cannot be made does
 //! not take the others with it; gelling parameter sets get one behaviour.
 
-mod common;
-use common::smolsed;
+use crate::common::smolsed;
 use serde_json::Value;
 use std::path::Path;
 
@@ -120,7 +119,7 @@ fn a_truncated_distribution_is_refused_as_such() {
         .unwrap();
     std::fs::write(&path, lines[..keep].join("\n") + "\n").unwrap();
     let o = smolsed(t, &["analyze", "r"]);
-    common::assert_one_line_refusal(&o, "distribution.csv is truncated", &"truncated");
+    crate::common::assert_one_line_refusal(&o, "distribution.csv is truncated", &"truncated");
     // an output missing altogether
     let first_t = lines[1].split(',').next().unwrap();
     let only_first: Vec<&str> = std::iter::once(lines[0])
@@ -133,7 +132,7 @@ fn a_truncated_distribution_is_refused_as_such() {
         .collect();
     std::fs::write(&path, only_first.join("\n") + "\n").unwrap();
     let o = smolsed(t, &["analyze", "r"]);
-    common::assert_one_line_refusal(&o, "truncated", &"one output");
+    crate::common::assert_one_line_refusal(&o, "truncated", &"one output");
 }
 
 /// A collapse window that misses the data says so (not "0 usable bins"),

@@ -1,0 +1,10 @@
+//! The integration tests of this crate, one module per file, linked into one
+//! binary so that their tests share the cores (`cargo test --test integration MODULE::`).
+
+mod calibration;
+mod clusters;
+mod common;
+mod exact_scaling;
+mod fits;
+mod robust;
+mod shapes;

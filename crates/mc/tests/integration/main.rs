@@ -1,0 +1,6 @@
+//! The integration tests of this crate, one module per file, linked into one
+//! binary so that their tests share the cores (`cargo test --test integration MODULE::`).
+
+mod calibration;
+mod exact;
+mod process;
