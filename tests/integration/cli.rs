@@ -46,6 +46,26 @@ fn default_run_twice_writes_two_run_directories() {
             < 1e-10
     );
     assert!(meta["solver"]["stats"]["steps"].as_u64().unwrap() > 0);
+    // the explicit steps leave round-off negatives at the growing front (75
+    // counts of the 460 written, the most negative −3.4e-18): each is
+    // written as 0 and counted; every bin the run reached is filled, so a
+    // written 0 is a clipped count and no count is negative
+    let c = &meta["conservation"];
+    let clipped = c["clipped_counts"].as_u64().unwrap();
+    let worst = c["most_negative_count"].as_f64().unwrap();
+    assert!(clipped > 0, "the default run has round-off negatives: {c}");
+    assert!(worst < 0.0 && worst > -1e-16, "{c}");
+    let counts: Vec<f64> = dist
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap().parse().unwrap())
+        .collect();
+    assert!(counts.iter().all(|&n| n >= 0.0));
+    assert_eq!(
+        counts.iter().filter(|&&n| n == 0.0).count() as u64,
+        clipped,
+        "the zeros of distribution.csv against run.json's clipped_counts"
+    );
     // no temporary files left behind
     assert!(
         std::fs::read_dir(&dir).unwrap().all(|e| !e

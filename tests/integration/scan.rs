@@ -1,6 +1,7 @@
 //! `smolsed scan` and `smolsed merge`: a scan split into three shards and
 //! merged equals the scan run whole; a scan run again skips finished points
-//! and redoes half-written ones; bad input is refused.
+//! and redoes half-written ones; a particle scan split or stopped by a
+//! signal and resumed gives the whole scan's bytes; bad input is refused.
 
 use crate::common::smolsed;
 use std::path::Path;
@@ -335,4 +336,109 @@ fn a_points_warnings_reach_the_terminal_and_the_summary() {
         row.ends_with("tau;small_x_shape;tail;growth;tau_predicted;collapse"),
         "{row}"
     );
+}
+
+const PARTICLE_SCAN: [&str; 11] = [
+    "scan",
+    "--engine",
+    "particles",
+    "--alpha",
+    "0.55,0.6",
+    "--monomers",
+    "60000",
+    "--runs",
+    "2",
+    "--seed",
+    "3",
+];
+
+/// The files of a particle point that must not depend on how the scan was
+/// run (split, interrupted): the data and the analysis.
+const PARTICLE_FILES: [&str; 5] = [
+    "moments.csv",
+    "clusters.csv",
+    "projections.csv",
+    "distribution.csv",
+    "exponents.json",
+];
+
+fn same_particle_points(a: &Path, b: &Path) {
+    assert_eq!(summary(a), summary(b));
+    for point in ["alpha-0.550", "alpha-0.600"] {
+        for f in PARTICLE_FILES {
+            let read = |d: &Path| std::fs::read(d.join(point).join(f)).unwrap();
+            assert!(read(a) == read(b), "{point}/{f} differs");
+        }
+    }
+}
+
+/// A particle scan split into two shards and merged, and a particle scan
+/// stopped by SIGTERM mid-run and run again (its points resumed from their
+/// checkpoints), each give the files of the scan run whole, to the byte.
+#[cfg(unix)]
+#[test]
+fn a_particle_scan_split_or_interrupted_gives_the_whole_scans_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |out: &str, extra: &[&str]| {
+        let mut args = PARTICLE_SCAN.to_vec();
+        args.extend(["--out", out]);
+        args.extend_from_slice(extra);
+        let o = smolsed(tmp.path(), &args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run("whole", &[]);
+    run("shard0", &["--shard", "0/2"]);
+    run("shard1", &["--shard", "1/2"]);
+    let o = smolsed(
+        tmp.path(),
+        &["merge", "shard1", "shard0", "--out", "merged"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    same_particle_points(&tmp.path().join("whole"), &tmp.path().join("merged"));
+
+    let mut args = PARTICLE_SCAN.to_vec();
+    args.extend(["--out", "stopped"]);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_smolsed"))
+        .args(&args)
+        .current_dir(tmp.path())
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // signalled as soon as a point's run is under way (its plan written):
+    // the stop handler is installed before, and a point runs far longer
+    let plan = |p: &str| {
+        tmp.path()
+            .join("stopped")
+            .join(p)
+            .join("checkpoint/plan.json")
+    };
+    let waited = std::time::Instant::now();
+    while !plan("alpha-0.550").exists() && !plan("alpha-0.600").exists() {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the scan ended ({status}) before a point wrote its plan");
+        }
+        if waited.elapsed() > std::time::Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("no plan.json after 60 s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(
+        plan("alpha-0.550").exists() || plan("alpha-0.600").exists(),
+        "no checkpoint kept: {err}"
+    );
+    // run again: the point with a plan resumes from it (a point directory
+    // without one would be cleared and run afresh), and ends without it
+    run("stopped", &[]);
+    assert!(!plan("alpha-0.550").exists() && !plan("alpha-0.600").exists());
+    same_particle_points(&tmp.path().join("whole"), &tmp.path().join("stopped"));
 }
