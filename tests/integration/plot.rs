@@ -15,6 +15,47 @@ fn assert_figure(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(format!("figures/{name}.csv"))).unwrap()
 }
 
+/// The `(x, y, err)` rows of the series of a figure's CSV whose label
+/// starts with `label` (err NaN when empty).
+fn drawn_rows(csv: &str, label: &str) -> Vec<[f64; 3]> {
+    csv.lines()
+        .skip(1)
+        .filter_map(|l| {
+            // the label may be quoted and hold commas; the numbers never do
+            let mut f = l.rsplitn(4, ',');
+            let (err, y, x, series) = (f.next()?, f.next()?, f.next()?, f.next()?);
+            series.trim_matches('"').starts_with(label).then(|| {
+                let num = |v: &str| v.parse::<f64>().unwrap_or(f64::NAN);
+                [num(x), num(y), num(err)]
+            })
+        })
+        .collect()
+}
+
+/// The columns `names` of a data CSV (no quoted fields).
+fn columns(path: &Path, names: &[&str]) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let idx: Vec<usize> = names
+        .iter()
+        .map(|n| head.iter().position(|h| h == n).unwrap())
+        .collect();
+    lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            idx.iter()
+                .map(|&i| f[i].parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect()
+}
+
+/// `a` and `b` agree to `rel` relative (both NaN counts as agreement).
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a.is_nan() && b.is_nan()) || (a - b).abs() <= rel * b.abs().max(1e-300)
+}
+
 #[test]
 fn run_and_scan_directories_get_their_figures() {
     let tmp = tempfile::tempdir().unwrap();
@@ -92,6 +133,31 @@ fn run_and_scan_directories_get_their_figures() {
         .filter(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap() >= 1e-7)
         .count();
     assert_eq!(drawn, expected);
+    // the values drawn are the analysis's (the figure CSVs print 10
+    // significant digits, the data files 7 to 13): the local d_f of
+    // fractal.csv, every point, and φ(x) of scaling.csv at s = 20
+    let local = drawn_rows(&assert_figure(&p.join("pa"), "local_df"), "local");
+    let fractal = columns(&p.join("pa/fractal.csv"), &["m", "df", "df_err"]);
+    assert_eq!(local.len(), fractal.len());
+    for (d, f) in local.iter().zip(&fractal) {
+        assert!(
+            (0..3).all(|k| close(d[k], f[k], 1e-9)),
+            "{d:?} against {f:?}"
+        );
+    }
+    let first = drawn_rows(&csv, "s = 20");
+    let at_20: Vec<Vec<f64>> = columns(&p.join("pa/scaling.csv"), &["s", "x", "phi"])
+        .into_iter()
+        .filter(|r| (r[0] - 20.0).abs() < 0.5 && r[2] >= 1e-7)
+        .collect();
+    assert!(!first.is_empty());
+    assert_eq!(first.len(), at_20.len());
+    for (d, r) in first.iter().zip(&at_20) {
+        assert!(
+            close(d[0], r[1], 1e-9) && close(d[1], r[2], 1e-9),
+            "{d:?} against {r:?}"
+        );
+    }
     // engines: one φ curve and one s(t) series per directory
     let engines = assert_figure(&p.join("pa"), "engines_growth");
     for label in ["particles (rods)", "ode, α = 0.55", "mc, α = 0.55"] {
@@ -111,10 +177,24 @@ fn run_and_scan_directories_get_their_figures() {
     ]);
     ok(&["plot", "sc"]);
     let tau = assert_figure(&p.join("sc"), "tau_alpha");
-    assert_eq!(
-        tau.lines().filter(|l| l.starts_with("mc: fitted")).count(),
-        2
+    // τ drawn against α is summary.csv's, fitted and predicted
+    let rows = columns(
+        &p.join("sc/summary.csv"),
+        &["alpha", "tau", "tau_err", "tau_predicted"],
     );
+    let fitted = drawn_rows(&tau, "mc: fitted");
+    let predicted = drawn_rows(&tau, "τ predicted");
+    assert_eq!((fitted.len(), predicted.len()), (2, 2));
+    for ((f, q), r) in fitted.iter().zip(&predicted).zip(&rows) {
+        assert!(
+            close(f[0], r[0], 1e-9) && close(f[1], r[1], 1e-9) && close(f[2], r[2], 1e-9),
+            "{f:?} against {r:?}"
+        );
+        assert!(
+            close(q[0], r[0], 1e-9) && close(q[1], r[3], 1e-9),
+            "{q:?} against {r:?}"
+        );
+    }
     // and every point of the scan its own run figures
     for point in ["alpha-0.550", "alpha-0.600"] {
         assert_figure(&p.join("sc").join(point), "phi_collapse");
