@@ -430,7 +430,21 @@ fn the_snowflake_guide_runs_as_written() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/guide/snowflakes.md"),
     )
     .unwrap();
-    assert_eq!(run_guide(tmp.path(), &guide), 6);
+    // the spectrum the guide starts from: exponential in D from the
+    // monomer's 100 µm, 1/λ = 300 µm, 10 per litre
+    let mut table = String::from("D [um],dNdD [L^-1 um^-1]\n");
+    for k in 0..=290 {
+        let d = 100.0 + 10.0 * k as f64;
+        table.push_str(&format!(
+            "{d},{:e}\n",
+            10.0 / 300.0 * (-(d - 100.0) / 300.0).exp()
+        ));
+    }
+    std::fs::write(tmp.path().join("spectrum.csv"), table).unwrap();
+    assert_eq!(run_guide(tmp.path(), &guide), 7);
+    // its mean mass: mean D 400 µm (less the tail past 3 mm), 4 monomers
+    let m1 = column(&tmp.path().join("cirrus-spectrum/moments.csv"), "m1");
+    assert!((m1[0] - 4.0).abs() < 0.01, "{}", m1[0]);
     let n = column(&tmp.path().join("cirrus-ode/bulk.csv"), "n_m3");
     assert!(guide.contains("9.42·10³ m⁻³"));
     assert_eq!(format!("{:.2e}", n.last().unwrap()), "9.42e3");
@@ -773,4 +787,121 @@ fn a_crossover_particle_run_says_its_law() {
         said.contains("crossover fall speed (X1 = 1.0000e1, drag hw10)") && !said.contains("NaN"),
         "{said}"
     );
+}
+
+/// A size spectrum in SI as the start of a physical run: a table in D of
+/// columns from the monomer's 100 µm up (µm and L⁻¹ µm⁻¹ in the header),
+/// linear between rows. Its number is the run's number unit (units.
+/// number_per_m3 against the table's exact integral), its mass the run's
+/// M1 in monomer masses (the columns' mass ∝ D) and the ice water content,
+/// each to 1e-12 in the ODE; the Monte Carlo's M1 to its rounding of
+/// 10⁵ particles. Bad tables are refused in one line, nothing written.
+#[test]
+fn a_size_spectrum_table_starts_a_physical_run_with_its_number_and_mass() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path();
+    // n(D) = N λ e^{−λ(D − D1)}, D1 = 100 µm, 1/λ = 300 µm, rows every 10 µm
+    // to 3 mm; the reference integrals are those of the piecewise-linear
+    // table (trapezoid for N, exact for ∫ D n dD on each linear piece)
+    let (d1, lam) = (100.0, 1.0 / 300.0);
+    let rows: Vec<(f64, f64)> = (0..=290)
+        .map(|k| {
+            let d = d1 + 10.0 * k as f64;
+            (d, 10.0 * lam * (-lam * (d - d1)).exp())
+        })
+        .collect();
+    let mut text = String::from("D [um],dNdD [L^-1 um^-1]\n");
+    for (d, n) in &rows {
+        text.push_str(&format!("{d},{n:e}\n"));
+    }
+    std::fs::write(p.join("spectrum.csv"), &text).unwrap();
+    let (mut number, mut first) = (0.0, 0.0);
+    for w in rows.windows(2) {
+        let ((a, na), (b, nb)) = (w[0], w[1]);
+        let h = b - a;
+        number += 0.5 * (na + nb) * h;
+        // ∫ D n over a linear piece: h (a na/3 + (a nb + b na)/6 + b nb/3)
+        first += h * (a * na / 3.0 + (a * nb + b * na) / 6.0 + b * nb / 3.0);
+    }
+    let number_m3 = number * 1e3; // L⁻¹ → m⁻³ (the µm⁻¹ × µm cancel)
+    let mean_mass = first / number / d1; // monomer masses, m ∝ D
+    let cloud = [
+        "--temperature",
+        "-45C",
+        "--pressure",
+        "300hPa",
+        "--monomer-length",
+        "100um",
+        "--init-file",
+        "spectrum.csv",
+        "--duration",
+        "30min",
+    ];
+    let mut args = vec!["run"];
+    args.extend(cloud);
+    args.extend(["--out", "ode"]);
+    ok(&smolsed(p, &args));
+    let meta = json(&p.join("ode/run.json"));
+    let units = &meta["units"];
+    let per_m3 = units["number_per_m3"].as_f64().unwrap();
+    assert!(
+        (per_m3 / number_m3 - 1.0).abs() < 1e-12,
+        "{per_m3} against {number_m3}"
+    );
+    let m1 = column(&p.join("ode/moments.csv"), "m1");
+    assert!(
+        (m1[0] / mean_mass - 1.0).abs() < 1e-12,
+        "{} against {mean_mass}",
+        m1[0]
+    );
+    let iwc = column(&p.join("ode/bulk.csv"), "iwc_kg_m3");
+    let kg = units["mass_kg"].as_f64().unwrap();
+    let expected_iwc = kg / (d1 * 1e-6) * first * 1e-6 * 1e3; // a ∫ D n dD in SI
+    assert!(
+        (iwc[0] / expected_iwc - 1.0).abs() < 1e-12,
+        "{} against {expected_iwc}",
+        iwc[0]
+    );
+
+    let mut args = vec!["mc"];
+    args.extend(cloud);
+    args.extend(["--particles", "100000", "--out", "mc"]);
+    ok(&smolsed(p, &args));
+    let mc = column(&p.join("mc/moments.csv"), "m1");
+    // the largest-remainder rounding moves each whole mass's share by < 1
+    // particle of 10⁵ (measured 1.2e-5 relative at this table, 2.6e-5 at
+    // rows every 10 µm from 100 µm; the worst case over ~30 masses ~1e-3)
+    assert!(
+        (mc[0] / mean_mass - 1.0).abs() < 1e-4,
+        "{} against {mean_mass}",
+        mc[0]
+    );
+
+    // refused, naming the problem: the monomer's own size is the smallest
+    // the model has; the table sets the number; a negative row
+    let below: String = text.replacen(
+        "D [um],dNdD [L^-1 um^-1]\n",
+        "D [um],dNdD [L^-1 um^-1]\n50,0.01\n",
+        1,
+    );
+    std::fs::write(p.join("below.csv"), below).unwrap();
+    let negative = text.replacen("\n110,", "\n110,-", 1);
+    std::fs::write(p.join("negative.csv"), negative).unwrap();
+    let base = &cloud[..6];
+    let with = |file: &'static str, extra: &[&'static str]| -> Vec<&'static str> {
+        let mut v: Vec<&'static str> = base.to_vec();
+        v.extend(["--init-file", file]);
+        v.extend_from_slice(extra);
+        v
+    };
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (with("below.csv", &[]), "below the monomer's size"),
+        (with("spectrum.csv", &["--number", "10/L"]), "not both"),
+        (with("negative.csv", &[]), "row 2"),
+        (with("spectrum.csv", &["--n0", "2"]), "n0"),
+        (with("missing.csv", &[]), "missing.csv"),
+    ];
+    let cases: Vec<(&[&str], &str)> = cases.iter().map(|(a, n)| (a.as_slice(), *n)).collect();
+    assert_refused(p, "run", &cases);
+    assert_refused(p, "mc", &cases);
 }

@@ -206,6 +206,15 @@ impl Spectrum {
         self.total
     }
 
+    /// The sizes (or masses) outside which the spectrum is zero, SI: a
+    /// table's first and last rows, (0, ∞) for the closed forms.
+    pub fn support(&self) -> (f64, f64) {
+        match &self.shape {
+            Shape::Table { x, .. } => (x[0], x[x.len() - 1]),
+            _ => (0.0, f64::INFINITY),
+        }
+    }
+
     /// n(x), m⁻³ per unit of x.
     pub fn density(&self, x: f64) -> f64 {
         match &self.shape {

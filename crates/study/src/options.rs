@@ -756,7 +756,7 @@ run_options! {
         default: DefaultValue::Rule("rods"),
         group: "Kernel"
     },
-    /// A start from a CSV file: columns m,n (numbers per unit volume at masses ≥ 1, monomer units) or m_lo,m_hi,n (numbers in mass bins, shared by each bin's whole masses); its total number is n0.
+    /// A start from a CSV file: columns m,n (numbers per unit volume at masses ≥ 1, monomer units) or m_lo,m_hi,n (numbers in mass bins, shared by each bin's whole masses); its total number is n0. In a physical run (the cloud options) a size spectrum in SI instead: header 'D [m],dNdD [m^-4]' or 'm [kg],n [m^-3 kg^-1]' (other units in the brackets: um, mm, L^-1 um^-1, g, ...), from the monomer's size up, its number the run's number concentration.
     init_file: PathOption {
         engines: Engines::KERNEL,
         kind: ValueKind::Path,

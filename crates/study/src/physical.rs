@@ -76,12 +76,22 @@ impl Cloud {
                 "is needed by a physical run (the cloud options are given): the length of the smaller monomer, e.g. 100um",
             )
         })?;
-        let number = m(o.number).ok_or_else(|| {
-            invalid(
-                "number",
-                "is needed by a physical run: the monomers' number concentration, e.g. 10/L",
-            )
-        })?;
+        // a size-spectrum table sets the number concentration itself
+        let number = match (m(o.number), &o.init_file) {
+            (Some(_), Some(_)) => {
+                return Err(usage(
+                    "a physical run's size-spectrum table (`init_file`) sets the number concentration: give it or `number`, not both",
+                ));
+            }
+            (Some(n), None) => n,
+            (None, Some(path)) => read_spectrum_file(&path.0)?.total_number(),
+            (None, None) => {
+                return Err(invalid(
+                    "number",
+                    "is needed by a physical run: the monomers' number concentration, e.g. 10/L (or a size-spectrum table, `init_file`)",
+                ));
+            }
+        };
         let habit = match o.monomer.as_deref().unwrap_or("rods") {
             "rods" => Habit::Column,
             "rosettes" => Habit::Rosette,
@@ -655,4 +665,81 @@ mod tests {
         .to_string();
         assert!(e.starts_with("alpha is the power law's exponent"), "{e}");
     }
+}
+
+/// The most whole masses a size-spectrum start may span (the largest size
+/// over the monomer's): a million points, far past any measured spectrum
+/// (1 cm aggregates of 10 µm columns are 10³ monomers in length).
+pub const SPECTRUM_START_MAX_MASS: f64 = 1e6;
+
+/// A size-spectrum table in SI (`init_file` of a physical run: `D [m],dNdD
+/// [m^-4]` or `m [kg],n [m^-3 kg^-1]`, the header's units converted), read
+/// and checked row by row.
+pub fn read_spectrum_file(path: &std::path::Path) -> Result<smolsed_cloud::Spectrum> {
+    // a file that cannot be read is bad input, as a malformed one is
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| invalid("init_file", format!("cannot read {}: {e}", path.display())))?;
+    smolsed_cloud::Spectrum::from_csv(&text)
+        .map_err(|e| invalid("init_file", format!("{}: {e}", path.display())))
+}
+
+/// The start of a physical run from a size spectrum: whole masses k ≥ 1 (in
+/// monomer masses) and their numbers per unit volume in the run's units
+/// (`cloud.units`), conserving number and mass exactly: the part of the
+/// spectrum between k and k + 1, of number N and mass M, is shared as
+/// (k + 1) N − M at k and M − k N at k + 1 (each ≥ 0, as k ≤ m ≤ k + 1).
+/// A spectrum in D maps to masses by the monomer habit's m ∝ D
+/// ([`Crystal::mass_dimension`]: crystals of the monomer's width and habit,
+/// of length D). A spectrum with number below the monomer's size (the
+/// model's smallest particle) or spanning more than
+/// [`SPECTRUM_START_MAX_MASS`] monomer masses is refused with its numbers.
+pub fn spectrum_start(
+    spectrum: &smolsed_cloud::Spectrum,
+    cloud: &Cloud,
+) -> Result<Vec<(f64, f64)>> {
+    let relation = match spectrum.variable() {
+        smolsed_cloud::Variable::Diameter => Some(cloud.problem.crystal.mass_dimension()),
+        smolsed_cloud::Variable::Mass => None,
+    };
+    let model = spectrum
+        .in_model_units(relation, &cloud.units)
+        .map_err(|e| invalid("init_file", e.to_string()))?;
+    let (unit, name) = match spectrum.variable() {
+        smolsed_cloud::Variable::Diameter => (cloud.problem.crystal.max_dimension(), "size D"),
+        smolsed_cloud::Variable::Mass => (cloud.units.mass_kg, "mass"),
+    };
+    let (lo, hi) = spectrum.support();
+    let total = model.total_number();
+    let below = model.number_in(0.0, 1.0);
+    if below > 1e-12 * total {
+        return Err(invalid(
+            "init_file",
+            format!(
+                "{:.3}% of the spectrum's number lies below the monomer's {name} {unit:.4e} (SI), which is the model's smallest particle: start the table there (its first row is at {lo:.4e})",
+                100.0 * below / total
+            ),
+        ));
+    }
+    let top = (hi / unit).ceil();
+    if top.is_nan() || top > SPECTRUM_START_MAX_MASS {
+        return Err(invalid(
+            "init_file",
+            format!(
+                "the spectrum reaches {hi:.4e} (SI), {top:.3e} monomer masses, more than {SPECTRUM_START_MAX_MASS:e}"
+            ),
+        ));
+    }
+    let top = top.max(1.0) as usize;
+    let mut n = vec![0.0; top + 1];
+    for k in 1..top {
+        let x = k as f64;
+        let (count, mass) = (model.number_in(x, x + 1.0), model.mass_in(x, x + 1.0));
+        n[k - 1] += ((x + 1.0) * count - mass).max(0.0);
+        n[k] += (mass - x * count).max(0.0);
+    }
+    Ok(n.into_iter()
+        .enumerate()
+        .filter(|&(_, c)| c > 0.0)
+        .map(|(k, c)| ((k + 1) as f64, c))
+        .collect())
 }

@@ -211,18 +211,21 @@ impl KernelSetup {
             ));
         }
         let kernel = Self::kernel(o, kernel_name, cloud.as_ref())?;
-        let from_file = match &o.init_file {
-            Some(path) => {
-                if o.init_points.is_some() {
-                    return Err(usage("give a start as arrays or as a file, not both"));
-                }
-                Some(read_init_file(&path.0)?)
+        if o.init_file.is_some() && o.init_points.is_some() {
+            return Err(usage("give a start as arrays or as a file, not both"));
+        }
+        let (from_file, from_spectrum) = match (&o.init_file, cloud.as_ref()) {
+            (Some(path), None) => (Some(read_init_file(&path.0)?), None),
+            (Some(path), Some(c)) => {
+                let spectrum = crate::physical::read_spectrum_file(&path.0)?;
+                (None, Some(crate::physical::spectrum_start(&spectrum, c)?))
             }
-            None => None,
+            (None, _) => (None, None),
         };
-        let (init, n0) = match from_file.as_ref().or(o.init_points.as_ref()) {
-            Some(points) => Self::init_points(o, points, cloud.is_some())?,
-            None => (
+        let (init, n0) = match (from_spectrum, from_file.as_ref().or(o.init_points.as_ref())) {
+            (Some(points), _) => Self::spectrum_points(o, points)?,
+            (None, Some(points)) => Self::init_points(o, points, cloud.is_some())?,
+            (None, None) => (
                 Self::init(o, &kernel)?,
                 n0_in_range(finite_positive("n0", o.n0.unwrap_or(1.0))?)?,
             ),
@@ -336,6 +339,20 @@ impl KernelSetup {
     /// the masses at least 1 and increasing, the numbers finite and ≥ 0
     /// with a positive total, which is n0 (so it cannot be given as well);
     /// each point's fraction of it is its number over n0.
+    /// The start of a physical run from a size-spectrum table: its points
+    /// in the run's units (their total is n0 = 1, the table's number being
+    /// the number unit); no named start or n0 besides it.
+    fn spectrum_points(o: &RunOptions, points: Vec<(f64, f64)>) -> Result<(Init, f64)> {
+        if o.init.is_some() || o.n0.is_some() {
+            return Err(usage(
+                "a size-spectrum table (`init_file`) sets the initial condition and the number: no named init or n0 besides it",
+            ));
+        }
+        let n0 = n0_in_range(finite_positive("n0", points.iter().map(|p| p.1).sum())?)?;
+        let fractions = points.into_iter().map(|(m, n)| (m, n / n0)).collect();
+        Ok((Init::Points(fractions), n0))
+    }
+
     fn init_points(o: &RunOptions, points: &[(f64, f64)], cloud: bool) -> Result<(Init, f64)> {
         if o.init.is_some() || o.n0.is_some() || cloud {
             return Err(usage(
