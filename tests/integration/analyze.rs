@@ -43,12 +43,14 @@ fn near(v: &serde_json::Value, key: &str, want: f64, tol: f64) {
 fn sum_kernel_output_gives_its_exponents() {
     let tmp = tempfile::tempdir().unwrap();
     let e = run_and_analyze(tmp.path(), "sum", "sum");
-    near(&e, "tau", 1.5, 0.05);
-    near(&e, "theta", 1.5, 0.05);
-    near(&e, "delta", 0.5, 0.05);
-    near(&e, "lambda_growth", 1.0, 0.01);
-    near(&e, "w", 2.0, 0.01);
-    near(&e, "tau_predicted", 1.5, 0.05);
+    // bounds 3-7× the measured errors (τ −2.3e-3, θ −7.8e-4, δ 3.7e-3,
+    // λ −7.5e-6, w −2.0e-5, predicted τ −9.5e-6)
+    near(&e, "tau", 1.5, 0.01);
+    near(&e, "theta", 1.5, 0.003);
+    near(&e, "delta", 0.5, 0.015);
+    near(&e, "lambda_growth", 1.0, 5e-5);
+    near(&e, "w", 2.0, 1e-4);
+    near(&e, "tau_predicted", 1.5, 5e-5);
     assert_eq!(e["small_x_shape"], "power-law");
 }
 
@@ -57,11 +59,13 @@ fn sum_kernel_output_gives_its_exponents() {
 fn constant_kernel_output_gives_its_exponents() {
     let tmp = tempfile::tempdir().unwrap();
     let e = run_and_analyze(tmp.path(), "con", "constant");
-    near(&e, "tau", 0.0, 0.05);
-    near(&e, "theta", 0.0, 0.05);
-    near(&e, "delta", 2.0, 0.05);
-    near(&e, "lambda_growth", 0.0, 0.01);
-    near(&e, "tau_predicted", 0.0, 0.05);
+    // bounds 3-7× the measured errors (τ 6.1e-3, θ −6.3e-4, δ 2.3e-4,
+    // λ −4.6e-6, predicted τ 2.6e-4)
+    near(&e, "tau", 0.0, 0.02);
+    near(&e, "theta", 0.0, 0.003);
+    near(&e, "delta", 2.0, 0.001);
+    near(&e, "lambda_growth", 0.0, 3e-5);
+    near(&e, "tau_predicted", 0.0, 0.001);
 }
 
 #[test]

@@ -24,8 +24,8 @@ fn an_ode_run_in_memory_matches_the_exact_moments_and_round_trips() {
     let m = &run.moments;
     for k in 0..m.len() {
         let t = m.t[k];
-        assert!((m.m0[k] / (-t).exp() - 1.0).abs() < 1e-6, "M0 at t = {t}");
-        // B = 20 at s = e^{2t} ≤ 55: the measured error is below 1e-4
+        // measured 3.9e-12 (M0) and 6.4e-5 (M2, B = 20 at s = e^{2t} ≤ 55)
+        assert!((m.m0[k] / (-t).exp() - 1.0).abs() < 2e-11, "M0 at t = {t}");
         assert!(
             (m.m2[k] / (2.0 * t).exp() - 1.0).abs() < 5e-4,
             "M2 at t = {t}"
@@ -50,8 +50,40 @@ fn an_ode_run_in_memory_matches_the_exact_moments_and_round_trips() {
     assert_eq!(back.distribution.len(), run.distribution.len());
     // the analysis of the run in memory equals that of the directory
     let w = Windows::default();
-    let (a, b) = (analyze(&run, &w), analyze(&back, &w));
-    assert_eq!(a.is_ok(), b.is_ok());
+    let (a, b) = (analyze(&run, &w).unwrap(), analyze(&back, &w).unwrap());
+    // every number of exponents.json to 1e-9 (the files print 13 digits;
+    // measured ≤ 6e-14), a standard error to 1e-6 (a difference of nearly
+    // equal sums: measured 5e-8), the rest equal
+    let (a, b) = (
+        serde_json::to_value(&a.exponents).unwrap(),
+        serde_json::to_value(&b.exponents).unwrap(),
+    );
+    assert_eq!(same_numbers(&a, &b, 1e-9), 0, "{a}\n{b}");
+    assert!(a["lambda_growth"].is_number(), "{a}");
+}
+
+/// The values of `a` and `b` that differ (numbers beyond `rel` relative,
+/// 1000 `rel` under a key ending in `_err`), counted over the whole JSON
+/// tree; 0 when they agree.
+fn same_numbers(a: &serde_json::Value, b: &serde_json::Value, rel: f64) -> usize {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            usize::from((x - y).abs() > rel * x.abs().max(y.abs()))
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+            x.iter().zip(y).map(|(p, q)| same_numbers(p, q, rel)).sum()
+        }
+        (Value::Object(x), Value::Object(y)) if x.len() == y.len() => x
+            .iter()
+            .map(|(k, v)| {
+                let r = if k.ends_with("_err") { 1e3 * rel } else { rel };
+                y.get(k).map_or(1, |w| same_numbers(v, w, r))
+            })
+            .sum(),
+        _ => usize::from(a != b),
+    }
 }
 
 #[test]
