@@ -46,7 +46,41 @@ fn particle_runs_are_reproducible_and_complete() {
     )
     .unwrap();
     let df = e["df"].as_f64().unwrap();
-    assert!(df > 1.8 && df < 3.0, "d_f = {df}");
+    // against 1 / the least-squares slope of ln R_g on ln m (R_g scatters
+    // at a given m, m does not) over the same window's clusters straight
+    // from clusters.csv, each factor-2 mass bin weighted equally as the
+    // analysis's fit of the bins' means is
+    let mut pts: Vec<(f64, f64, i32)> = Vec::new();
+    for l in clusters.lines().skip(1) {
+        let f: Vec<f64> = l
+            .split(',')
+            .map(|v| v.parse().unwrap_or(f64::NAN))
+            .collect();
+        if (10.0..=300.0).contains(&f[2]) {
+            pts.push((f[2].ln(), f[4].ln(), f[2].log2().floor() as i32));
+        }
+    }
+    let mut per_bin = std::collections::HashMap::new();
+    for p in &pts {
+        *per_bin.entry(p.2).or_insert(0.0) += 1.0;
+    }
+    let w: Vec<f64> = pts.iter().map(|p| 1.0 / per_bin[&p.2]).collect();
+    let sw: f64 = w.iter().sum();
+    let mx = pts.iter().zip(&w).map(|(p, w)| w * p.0).sum::<f64>() / sw;
+    let my = pts.iter().zip(&w).map(|(p, w)| w * p.1).sum::<f64>() / sw;
+    let sxy: f64 = pts
+        .iter()
+        .zip(&w)
+        .map(|(p, w)| w * (p.0 - mx) * (p.1 - my))
+        .sum();
+    let sxx: f64 = pts
+        .iter()
+        .zip(&w)
+        .map(|(p, w)| w * (p.0 - mx).powi(2))
+        .sum();
+    let direct = sxx / sxy;
+    // measured 2.3489 against 2.3504
+    assert!((df - direct).abs() < 0.01, "d_f = {df}, directly {direct}");
     assert_eq!(e["df_runs"], 2);
     let aspect = e["aspect_ratio"].as_f64().unwrap();
     assert!(aspect > 0.3 && aspect < 1.0, "aspect ratio {aspect}");
