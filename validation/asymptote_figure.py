@@ -13,7 +13,14 @@ one-run directories of the largest size at α = A (each analysed:
 `fractal.csv`, `exponents.json`). The largest size is shown as the mean
 over its runs of the local d_f per factor-2 bin ± the runs' standard error
 (bins matched by round(2 log₂ m), bins every run has), as the case
-combines them. Needs matplotlib.
+combines them. With `--df-alpha RESULTS OUT2.png` it also draws d_f
+against α over 0 ≤ α ≤ 1 (the paper's fig. 4), as the case's `df_alpha_all`
+does: the d_f claims of RESULTS/{finite-size,alpha-below-half,
+alpha-above-two-thirds,df-alpha}/verdict.json (value ± sigma; results of
+builds before the verdicts carried numbers are passed over), the largest
+size's local d_f between its two largest well-filled bins, eq. 11's
+max[2, 1/(1 − α)] (3 above ⅔) and the paper's 2.05 ± 0.1 (α = 0.5) and
+2.2 ± 0.1 (α = 0.55). Needs matplotlib.
 """
 
 from __future__ import annotations
@@ -53,6 +60,7 @@ def main() -> None:
     ap.add_argument("finite_size", type=Path)
     ap.add_argument("out", type=Path)
     ap.add_argument("--runs", nargs=2, action="append", metavar=("ALPHA", "GLOB"), required=True)
+    ap.add_argument("--df-alpha", nargs=2, metavar=("RESULTS", "OUT"), type=Path)
     args = ap.parse_args()
     import matplotlib
 
@@ -86,6 +94,65 @@ def main() -> None:
     fig.suptitle("Local fractal dimension, every size (points with σ > 0.3 not drawn, as in the paper)")
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
+    if args.df_alpha:
+        df_against_alpha(plt, args.df_alpha[0], args.df_alpha[1], alphas)
+
+
+def top_bin(dirs: list[str]) -> tuple[float, float, float]:
+    """The combined local d_f between the two largest bins with >= 1000
+    clusters in every run: below 0.8 x the smallest top of the runs'
+    default windows (`df_window`), as the case takes it."""
+    import json
+
+    top = min(json.load(open(Path(d) / "exponents.json"))["df_window"][1] for d in dirs)
+    return [r for r in combined(dirs) if r[0] < 0.8 * top][-1]
+
+
+def df_against_alpha(plt, results: Path, out: Path, alphas) -> None:
+    import json
+
+    groups: dict[str, list[tuple[float, float, float]]] = {}
+    for case in ["df-alpha", "finite-size", "alpha-below-half", "alpha-above-two-thirds"]:
+        f = results / case / "verdict.json"
+        if not f.is_file():
+            continue
+        data = json.load(open(f))
+        if not isinstance(data, dict):
+            continue
+        for v in data["verdicts"]:
+            parts = v["id"].split("/")
+            if len(parts) < 2 or not parts[1].startswith("alpha=") or v.get("value") is None:
+                continue
+            a, rest = float(parts[1][6:]), parts[2:]
+            if rest == [] and case == "df-alpha":
+                label = "df-alpha (the paper's 250 000 rods)"
+            elif rest == ["df"]:
+                label = case
+            elif len(rest) == 2 and rest[1] == "df" and rest[0].startswith("n="):
+                label = f"finite-size, {rest[0][2:]} rods"
+            else:
+                continue
+            groups.setdefault(label, []).append((a, v["value"], v.get("sigma") or 0.0))
+    groups["1.6·10⁷ rods: local d_f at the largest well-filled mass"] = [
+        (a, *top_bin(dirs)[1:]) for a, dirs in alphas
+    ]
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    for label, pts in sorted(groups.items()):
+        pts.sort()
+        ax.errorbar([p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts], fmt="o",
+                    ms=4, capsize=2, label=label)
+    grid = [k / 200 for k in range(201)]
+    ax.plot(grid, [3.0 if a > 2 / 3 else max(2.0, 1 / (1 - a)) for a in grid], "--",
+            color="grey", label="eq. 11: max[2, 1/(1 − α)], 3 above ⅔")
+    ax.errorbar([0.5, 0.55], [2.05, 2.2], [0.1, 0.1], fmt="D", color="black", capsize=3,
+                label="paper (simulation)")
+    ax.set_xlabel("α")
+    ax.set_ylabel("d_f")
+    ax.set_title("d_f against α, every size")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
 
 
 if __name__ == "__main__":

@@ -231,7 +231,8 @@ fn verdicts(a: f64, n: u64, dirs: &[PathBuf], bins: &[Bin]) -> Result<Vec<Verdic
 }
 
 /// The d_f claims of the cases whose verdicts are in the results root
-/// (`NAME/verdict.json`) and this case's `own`, against α, one series per
+/// (`NAME/verdict.json` of this format; older ones are passed over) and
+/// this case's `own`, against α, one series per
 /// case (and per size for the finite-size case), with eq. 11's
 /// max[2, 1/(1 − α)] (3 above ⅔) and the paper's two values (2.05 ± 0.1 at
 /// α = 0.5, 2.2 ± 0.1 at 0.55): the paper's fig. 4 over 0 ≤ α ≤ 1.
@@ -245,9 +246,12 @@ fn df_against_alpha(results: &Path, res: &Path, own: &[Verdict]) -> Result<()> {
     ] {
         let file = results.join(case).join("verdict.json");
         if file.is_file() {
-            let v: Vec<Verdict> = serde_json::from_value(json(&file)?["verdicts"].clone())
-                .map_err(|e| usage(format!("{}: {e}", file.display())))?;
-            all.extend(v);
+            // a case's results from a build before the verdicts carried
+            // their ids and numbers (a bare list) have nothing to draw
+            if let Ok(v) = serde_json::from_value::<Vec<Verdict>>(json(&file)?["verdicts"].clone())
+            {
+                all.extend(v);
+            }
         }
     }
     let mut groups: std::collections::BTreeMap<String, Vec<[f64; 3]>> = Default::default();
