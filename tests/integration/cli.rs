@@ -2,8 +2,7 @@
 //! contract, and the answer to bad input (one line, exit code 2, nothing
 //! written).
 
-mod common;
-use common::smolsed;
+use crate::common::smolsed;
 use std::process::Output;
 
 fn stderr(o: &Output) -> String {
@@ -47,6 +46,26 @@ fn default_run_twice_writes_two_run_directories() {
             < 1e-10
     );
     assert!(meta["solver"]["stats"]["steps"].as_u64().unwrap() > 0);
+    // the explicit steps leave round-off negatives at the growing front (75
+    // counts of the 460 written, the most negative −3.4e-18): each is
+    // written as 0 and counted; every bin the run reached is filled, so a
+    // written 0 is a clipped count and no count is negative
+    let c = &meta["conservation"];
+    let clipped = c["clipped_counts"].as_u64().unwrap();
+    let worst = c["most_negative_count"].as_f64().unwrap();
+    assert!(clipped > 0, "the default run has round-off negatives: {c}");
+    assert!(worst < 0.0 && worst > -1e-16, "{c}");
+    let counts: Vec<f64> = dist
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap().parse().unwrap())
+        .collect();
+    assert!(counts.iter().all(|&n| n >= 0.0));
+    assert_eq!(
+        counts.iter().filter(|&&n| n == 0.0).count() as u64,
+        clipped,
+        "the zeros of distribution.csv against run.json's clipped_counts"
+    );
     // no temporary files left behind
     assert!(
         std::fs::read_dir(&dir).unwrap().all(|e| !e
@@ -179,7 +198,7 @@ fn bad_input_gets_one_line_exit_2_and_writes_nothing() {
             "diffsed kernel only",
         ),
     ];
-    common::assert_refused(tmp.path(), "run", cases);
+    crate::common::assert_refused(tmp.path(), "run", cases);
 }
 
 /// `--force` into a directory that was analysed and plotted leaves only the
@@ -326,7 +345,7 @@ fn a_named_spectrum_starts_each_mean_field_engine() {
     assert!((r[2] / mean - 1.0).abs() < 5e-3, "{r:?} against {mean}");
     for bad in ["exponential:-3", "gamma:2", "lognormal:10:0", "weibull:2"] {
         let o = smolsed(tmp.path(), &["run", "--init", bad, "--out", "never"]);
-        common::assert_one_line_refusal(&o, "init", &bad);
+        crate::common::assert_one_line_refusal(&o, "init", &bad);
     }
 }
 
