@@ -83,7 +83,43 @@ fn particle_runs_are_reproducible_and_complete() {
     assert!((df - direct).abs() < 0.01, "d_f = {df}, directly {direct}");
     assert_eq!(e["df_runs"], 2);
     let aspect = e["aspect_ratio"].as_f64().unwrap();
-    assert!(aspect > 0.3 && aspect < 1.0, "aspect ratio {aspect}");
+    // against the mean of D_w/D over the projections with D ≥ 5 rod
+    // lengths, recomputed from projections.csv's two lengths
+    let projections = std::fs::read_to_string(tmp.path().join("a/projections.csv")).unwrap();
+    let mut head = projections.lines().next().unwrap().split(',');
+    let col = |name: &str| {
+        projections
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|c| c == name)
+            .unwrap()
+    };
+    let (dm, dw) = (col("d_max"), col("d_width"));
+    assert!(head.any(|c| c == "aspect"));
+    let ratios: Vec<f64> = projections
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            let f: Vec<f64> = l
+                .split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect();
+            (f[dm] >= 5.0).then(|| f[dw] / f[dm])
+        })
+        .collect();
+    let direct = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    // measured: equal to the CSV's 10 digits
+    assert!(
+        (aspect - direct).abs() < 1e-8,
+        "aspect ratio {aspect}, directly {direct}"
+    );
+    assert_eq!(
+        e["aspect_ratio_clusters"].as_u64(),
+        Some(ratios.len() as u64),
+        "{e}"
+    );
     assert!(tmp.path().join("a/aspect.csv").is_file());
 }
 
