@@ -170,6 +170,24 @@ def test_measures_take_units_or_si_numbers_as_the_cli_does(tmp_path):
         smolsed.run(temperature="-400C")
 
 
+def test_a_size_spectrum_table_starts_a_physical_run_as_on_the_cli(tmp_path):
+    # columns from the monomer's 100 um with an exponential tail of 300 um,
+    # 10 per litre, units in the header; the Python run is the CLI's
+    rows = [(100.0 + 10.0 * k, 10.0 / 300.0 * np.exp(-10.0 * k / 300.0)) for k in range(291)]
+    table = tmp_path / "spectrum.csv"
+    table.write_text("D [um],dNdD [L^-1 um^-1]\n" + "".join(f"{d},{n:e}\n" for d, n in rows))
+    args = ["--temperature", "-45C", "--pressure", "300hPa", "--monomer-length", "100um",
+            "--init-file", str(table), "--duration", "30min"]
+    cli("run", *args, "--out", str(tmp_path / "c"))
+    r = smolsed.run(temperature="-45C", pressure="300hPa", monomer_length="100um",
+                    init_file=str(table), duration="30min")
+    for name in ("moments", "distribution", "bulk", "spectrum"):
+        assert_same_table(getattr(r, name), tmp_path / "c" / f"{name}.csv")
+    with pytest.raises(ValueError, match="not both"):
+        smolsed.run(temperature="-45C", pressure="300hPa", monomer_length="100um",
+                    init_file=str(table), number="10/L", duration="30min")
+
+
 @needs_xarray
 def test_a_physical_run_has_si_units_and_round_trips(tmp_path):
     r = smolsed.run(temperature="-45C", pressure="300hPa", monomer_length="100um",
