@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The local d_f(m) of every size on one axis per α (the paper's fig. 3
 right, 62 500 … 1.6·10⁷ rods), from the finite-size case's work directory
-and the 1.6·10⁷-rod runs, drawn as `smolsed validate asymptote` draws it
-(its figures `local_df_alpha_A`) when both are in one work root.
+and the 1.6·10⁷-rod runs made outside it (`smolsed validate asymptote`
+draws the same data as its figures `local_df_alpha_A`, every point; this
+script leaves out points with σ > 0.3, as the paper does).
 
     python3 validation/asymptote_figure.py FINITE_SIZE_WORK OUT.png \\
         --runs 0.55 'DIR_A/*' --runs 0.6 'DIR_B/*' --runs 0.65 'DIR_C/*'
@@ -11,9 +12,9 @@ FINITE_SIZE_WORK is `WORK/finite-size` of `smolsed validate finite-size`
 (its points `nN/alpha-A-nN/fractal.csv`); each `--runs A GLOB` names the
 one-run directories of the largest size at α = A (each analysed:
 `fractal.csv`, `exponents.json`). The largest size is shown as the mean
-over its runs of the local d_f per factor-2 bin ± the runs' standard error
-(bins matched by round(2 log₂ m), bins every run has), as the case
-combines them. With `--df-alpha RESULTS OUT2.png` it also draws d_f
+over its runs of the local d_f per pair of factor-2 bins ± the runs'
+standard error (row i of every run, while their masses agree within √2),
+as the case combines them. With `--df-alpha RESULTS OUT2.png` it also draws d_f
 against α over 0 ≤ α ≤ 1 (the paper's fig. 4), as the case's `df_alpha_all`
 does: the d_f claims of RESULTS/{finite-size,alpha-below-half,
 alpha-above-two-thirds,df-alpha}/verdict.json (value ± sigma; results of
@@ -38,19 +39,19 @@ def fractal(path: Path) -> list[tuple[float, float, float]]:
 
 
 def combined(dirs: list[str]) -> list[tuple[float, float, float]]:
-    bins: dict[int, list[tuple[float, float]]] = {}
-    for d in dirs:
-        for m, df, _ in fractal(Path(d) / "fractal.csv"):
-            bins.setdefault(round(2 * math.log2(m)), []).append((m, df))
+    """Row i of every run is the same pair of bins (they start at the same
+    smallest mass); rows are combined while the runs' masses agree within
+    a factor sqrt(2) and every run has them, as the case does."""
+    tables = [fractal(Path(d) / "fractal.csv") for d in dirs]
     out = []
-    for k in sorted(bins):
-        v = bins[k]
-        if len(v) != len(dirs):
-            continue
-        n = len(v)
-        m = sum(x[0] for x in v) / n
-        df = sum(x[1] for x in v) / n
-        se = math.sqrt(sum((x[1] - df) ** 2 for x in v) / (n - 1) / n)
+    n = len(tables)
+    for i in range(min(len(t) for t in tables)):
+        ms = [t[i][0] for t in tables]
+        if n < 2 or max(ms) > math.sqrt(2) * min(ms):
+            break
+        m = sum(ms) / n
+        df = sum(t[i][1] for t in tables) / n
+        se = math.sqrt(sum((t[i][1] - df) ** 2 for t in tables) / (n - 1) / n)
         out.append((m, df, se))
     return out
 
@@ -99,13 +100,15 @@ def main() -> None:
 
 
 def top_bin(dirs: list[str]) -> tuple[float, float, float]:
-    """The combined local d_f between the two largest bins with >= 1000
-    clusters in every run: below 0.8 x the smallest top of the runs'
-    default windows (`df_window`), as the case takes it."""
+    """The combined local d_f the case judges: at the largest mass below
+    0.8 x the smallest top of the runs' default windows (`df_window`, whose
+    bins hold >= 1000 clusters each) known to 0.1/3 over the runs."""
     import json
 
     top = min(json.load(open(Path(d) / "exponents.json"))["df_window"][1] for d in dirs)
-    return [r for r in combined(dirs) if r[0] < 0.8 * top][-1]
+    filled = [r for r in combined(dirs) if r[0] < 0.8 * top]
+    known = [r for r in filled if r[2] <= 0.1 / 3]
+    return (known or filled)[-1]
 
 
 def df_against_alpha(plt, results: Path, out: Path, alphas) -> None:
@@ -133,7 +136,7 @@ def df_against_alpha(plt, results: Path, out: Path, alphas) -> None:
             else:
                 continue
             groups.setdefault(label, []).append((a, v["value"], v.get("sigma") or 0.0))
-    groups["1.6·10⁷ rods: local d_f at the largest well-filled mass"] = [
+    groups["1.6·10⁷ rods: the local d_f the asymptote case judges"] = [
         (a, *top_bin(dirs)[1:]) for a, dirs in alphas
     ]
     fig, ax = plt.subplots(figsize=(7.5, 5))

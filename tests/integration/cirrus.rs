@@ -848,6 +848,10 @@ fn a_size_spectrum_table_starts_a_physical_run_with_its_number_and_mass() {
         (per_m3 / number_m3 - 1.0).abs() < 1e-12,
         "{per_m3} against {number_m3}"
     );
+    // the projection's number: n0, the sum of the projected counts in the
+    // table's number unit, is 1 (measured 1 + 7e-16)
+    let n0 = meta["parameters"]["n0"].as_f64().unwrap();
+    assert!((n0 - 1.0).abs() < 1e-12, "n0 = {n0}");
     let m1 = column(&p.join("ode/moments.csv"), "m1");
     assert!(
         (m1[0] / mean_mass - 1.0).abs() < 1e-12,
@@ -869,8 +873,9 @@ fn a_size_spectrum_table_starts_a_physical_run_with_its_number_and_mass() {
     ok(&smolsed(p, &args));
     let mc = column(&p.join("mc/moments.csv"), "m1");
     // the largest-remainder rounding moves each whole mass's share by < 1
-    // particle of 10⁵ (measured 1.2e-5 relative at this table, 2.6e-5 at
-    // rows every 10 µm from 100 µm; the worst case over ~30 masses ~1e-3)
+    // particle of 10⁵ (measured 1.2e-5 relative; the rounding is
+    // deterministic, so the bound holds for this table, though the worst
+    // case over ~30 masses is ~1e-3)
     assert!(
         (mc[0] / mean_mass - 1.0).abs() < 1e-4,
         "{} against {mean_mass}",

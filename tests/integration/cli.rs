@@ -53,8 +53,9 @@ fn default_run_twice_writes_two_run_directories() {
     let c = &meta["conservation"];
     let clipped = c["clipped_counts"].as_u64().unwrap();
     let worst = c["most_negative_count"].as_f64().unwrap();
-    assert!(clipped > 0, "the default run has round-off negatives: {c}");
-    assert!(worst < 0.0 && worst > -1e-16, "{c}");
+    // (a count at round-off is what the bound allows; none is fine too)
+    assert!(worst <= 0.0 && worst > -1e-16, "{c}");
+    assert_eq!(clipped == 0, worst == 0.0, "{c}");
     let counts: Vec<f64> = dist
         .lines()
         .skip(1)

@@ -110,9 +110,9 @@ fn particle_runs_are_reproducible_and_complete() {
         })
         .collect();
     let direct = ratios.iter().sum::<f64>() / ratios.len() as f64;
-    // measured: equal to the CSV's 10 digits
+    // measured 4.8e-12 (the CSV's 10 digits)
     assert!(
-        (aspect - direct).abs() < 1e-8,
+        (aspect - direct).abs() < 1e-10,
         "aspect ratio {aspect}, directly {direct}"
     );
     assert_eq!(

@@ -15,8 +15,8 @@ fn assert_figure(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(format!("figures/{name}.csv"))).unwrap()
 }
 
-/// The `(x, y, err)` rows of the series of a figure's CSV whose label
-/// starts with `label` (err NaN when empty).
+/// The `(x, y, err)` rows of the series of a figure's CSV labelled
+/// `label` (err NaN when empty).
 fn drawn_rows(csv: &str, label: &str) -> Vec<[f64; 3]> {
     csv.lines()
         .skip(1)
@@ -24,7 +24,7 @@ fn drawn_rows(csv: &str, label: &str) -> Vec<[f64; 3]> {
             // the label may be quoted and hold commas; the numbers never do
             let mut f = l.rsplitn(4, ',');
             let (err, y, x, series) = (f.next()?, f.next()?, f.next()?, f.next()?);
-            series.trim_matches('"').starts_with(label).then(|| {
+            (series.trim_matches('"') == label).then(|| {
                 let num = |v: &str| v.parse::<f64>().unwrap_or(f64::NAN);
                 [num(x), num(y), num(err)]
             })
@@ -136,8 +136,12 @@ fn run_and_scan_directories_get_their_figures() {
     // the values drawn are the analysis's (the figure CSVs print 10
     // significant digits, the data files 7 to 13): the local d_f of
     // fractal.csv, every point, and φ(x) of scaling.csv at s = 20
-    let local = drawn_rows(&assert_figure(&p.join("pa"), "local_df"), "local");
+    let local = drawn_rows(
+        &assert_figure(&p.join("pa"), "local_df"),
+        "local, between factor-2 mass bins",
+    );
     let fractal = columns(&p.join("pa/fractal.csv"), &["m", "df", "df_err"]);
+    assert!(!fractal.is_empty());
     assert_eq!(local.len(), fractal.len());
     for (d, f) in local.iter().zip(&fractal) {
         assert!(
@@ -182,8 +186,8 @@ fn run_and_scan_directories_get_their_figures() {
         &p.join("sc/summary.csv"),
         &["alpha", "tau", "tau_err", "tau_predicted"],
     );
-    let fitted = drawn_rows(&tau, "mc: fitted");
-    let predicted = drawn_rows(&tau, "τ predicted");
+    let fitted = drawn_rows(&tau, "mc: fitted τ");
+    let predicted = drawn_rows(&tau, "τ predicted (2 ∓ p_λ / w)");
     assert_eq!((fitted.len(), predicted.len()), (2, 2));
     for ((f, q), r) in fitted.iter().zip(&predicted).zip(&rows) {
         assert!(

@@ -438,7 +438,18 @@ fn a_particle_scan_split_or_interrupted_gives_the_whole_scans_bytes() {
     );
     // run again: the point with a plan resumes from it (a point directory
     // without one would be cleared and run afresh), and ends without it
+    let had_plan: Vec<&str> = ["alpha-0.550", "alpha-0.600"]
+        .into_iter()
+        .filter(|p| plan(p).exists())
+        .collect();
     run("stopped", &[]);
     assert!(!plan("alpha-0.550").exists() && !plan("alpha-0.600").exists());
+    for p in had_plan {
+        let meta: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(tmp.path().join("stopped").join(p).join("run.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(meta["resumed"], true, "{p} was run afresh, not resumed");
+    }
     same_particle_points(&tmp.path().join("whole"), &tmp.path().join("stopped"));
 }

@@ -679,8 +679,15 @@ pub fn read_spectrum_file(path: &std::path::Path) -> Result<smolsed_cloud::Spect
     // a file that cannot be read is bad input, as a malformed one is
     let text = std::fs::read_to_string(path)
         .map_err(|e| invalid("init_file", format!("cannot read {}: {e}", path.display())))?;
-    smolsed_cloud::Spectrum::from_csv(&text)
-        .map_err(|e| invalid("init_file", format!("{}: {e}", path.display())))
+    smolsed_cloud::Spectrum::from_csv(&text).map_err(|e| {
+        invalid(
+            "init_file",
+            format!(
+                "{}: {e} (a physical run reads its start as a size spectrum in SI, headed 'D [m],dNdD [m^-4]' or 'm [kg],n [m^-3 kg^-1]')",
+                path.display()
+            ),
+        )
+    })
 }
 
 /// The start of a physical run from a size spectrum: whole masses k ≥ 1 (in
@@ -692,10 +699,14 @@ pub fn read_spectrum_file(path: &std::path::Path) -> Result<smolsed_cloud::Spect
 /// ([`Crystal::mass_dimension`]: crystals of the monomer's width and habit,
 /// of length D). A spectrum with number below the monomer's size (the
 /// model's smallest particle) or spanning more than
-/// [`SPECTRUM_START_MAX_MASS`] monomer masses is refused with its numbers.
+/// [`SPECTRUM_START_MAX_MASS`] monomer masses is refused with its numbers
+/// and `path`, the file it came from. A table that starts above the
+/// monomer's size shares its first interval's number with the masses
+/// around it, as any other (a table from 1.5 monomer sizes puts some at 1).
 pub fn spectrum_start(
     spectrum: &smolsed_cloud::Spectrum,
     cloud: &Cloud,
+    path: &std::path::Path,
 ) -> Result<Vec<(f64, f64)>> {
     let relation = match spectrum.variable() {
         smolsed_cloud::Variable::Diameter => Some(cloud.problem.crystal.mass_dimension()),
@@ -715,7 +726,8 @@ pub fn spectrum_start(
         return Err(invalid(
             "init_file",
             format!(
-                "{:.3}% of the spectrum's number lies below the monomer's {name} {unit:.4e} (SI), which is the model's smallest particle: start the table there (its first row is at {lo:.4e})",
+                "{}: {:.3}% of the spectrum's number lies below the monomer's {name} {unit:.4e} (SI), which is the model's smallest particle: start the table there (its first row is at {lo:.4e})",
+                path.display(),
                 100.0 * below / total
             ),
         ));
@@ -725,7 +737,8 @@ pub fn spectrum_start(
         return Err(invalid(
             "init_file",
             format!(
-                "the spectrum reaches {hi:.4e} (SI), {top:.3e} monomer masses, more than {SPECTRUM_START_MAX_MASS:e}"
+                "{}: the spectrum reaches {hi:.4e} (SI), {top:.3e} monomer masses, more than {SPECTRUM_START_MAX_MASS:e}",
+                path.display()
             ),
         ));
     }

@@ -218,7 +218,10 @@ impl KernelSetup {
             (Some(path), None) => (Some(read_init_file(&path.0)?), None),
             (Some(path), Some(c)) => {
                 let spectrum = crate::physical::read_spectrum_file(&path.0)?;
-                (None, Some(crate::physical::spectrum_start(&spectrum, c)?))
+                (
+                    None,
+                    Some(crate::physical::spectrum_start(&spectrum, c, &path.0)?),
+                )
             }
             (None, _) => (None, None),
         };
@@ -335,13 +338,9 @@ impl KernelSetup {
         Ok(init)
     }
 
-    /// A start of point masses given as `(mass, number per unit volume)`:
-    /// the masses at least 1 and increasing, the numbers finite and ≥ 0
-    /// with a positive total, which is n0 (so it cannot be given as well);
-    /// each point's fraction of it is its number over n0.
     /// The start of a physical run from a size-spectrum table: its points
-    /// in the run's units (their total is n0 = 1, the table's number being
-    /// the number unit); no named start or n0 besides it.
+    /// in the run's units (their total is n0 = 1 to rounding, the table's
+    /// number being the number unit); no named start or n0 besides it.
     fn spectrum_points(o: &RunOptions, points: Vec<(f64, f64)>) -> Result<(Init, f64)> {
         if o.init.is_some() || o.n0.is_some() {
             return Err(usage(
@@ -353,6 +352,10 @@ impl KernelSetup {
         Ok((Init::Points(fractions), n0))
     }
 
+    /// A start of point masses given as `(mass, number per unit volume)`:
+    /// the masses at least 1 and increasing, the numbers finite and ≥ 0
+    /// with a positive total, which is n0 (so it cannot be given as well);
+    /// each point's fraction of it is its number over n0.
     fn init_points(o: &RunOptions, points: &[(f64, f64)], cloud: bool) -> Result<(Init, f64)> {
         if o.init.is_some() || o.n0.is_some() || cloud {
             return Err(usage(

@@ -125,38 +125,50 @@ struct Bin {
     runs: usize,
 }
 
-/// The local d_f of the runs `dirs` (their `fractal.csv`) per bin, the
-/// bins matched by ⌊2 log₂ m⌉ (a bin's mass moves by far less than a
-/// factor √2 between runs), only bins every run has, by mass.
+/// The local d_f of the runs `dirs` (their `fractal.csv`) per pair of
+/// neighbouring factor-2 bins, by mass: row i of every run is the same
+/// pair (the bins start at each run's smallest record mass, the same in
+/// every run of one start), kept while the runs' masses of the row agree
+/// within a factor √2 (a missing bin in one run would shift its rows by a
+/// whole factor 2) and while every run has it.
 fn combine(dirs: &[PathBuf]) -> Result<Vec<Bin>> {
-    let mut bins: std::collections::BTreeMap<i64, Vec<(f64, f64)>> = Default::default();
-    for d in dirs {
-        for r in read_columns(&d.join("fractal.csv"), &["m", "df"], &[])? {
-            let key = (2.0 * r[0].log2()).round() as i64;
-            bins.entry(key).or_default().push((r[0], r[1]));
+    let tables = dirs
+        .iter()
+        .map(|d| read_columns(&d.join("fractal.csv"), &["m", "df"], &[]))
+        .collect::<Result<Vec<_>>>()?;
+    let rows = tables.iter().map(Vec::len).min().unwrap_or(0);
+    let k = dirs.len() as f64;
+    let mut out = Vec::new();
+    for i in 0..rows {
+        let (lo, hi) = tables.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), t| {
+            (lo.min(t[i][0]), hi.max(t[i][0]))
+        });
+        if !(hi <= std::f64::consts::SQRT_2 * lo) {
+            break;
         }
+        let m = tables.iter().map(|t| t[i][0]).sum::<f64>() / k;
+        let df = tables.iter().map(|t| t[i][1]).sum::<f64>() / k;
+        let var = tables.iter().map(|t| (t[i][1] - df).powi(2)).sum::<f64>() / (k - 1.0);
+        out.push(Bin {
+            m,
+            df,
+            se: (var / k).sqrt(),
+            runs: dirs.len(),
+        });
     }
-    Ok(bins
-        .into_values()
-        .filter(|v| v.len() == dirs.len())
-        .map(|v| {
-            let k = v.len() as f64;
-            let m = v.iter().map(|x| x.0).sum::<f64>() / k;
-            let df = v.iter().map(|x| x.1).sum::<f64>() / k;
-            let var = v.iter().map(|x| (x.1 - df).powi(2)).sum::<f64>() / (k - 1.0);
-            Bin {
-                m,
-                df,
-                se: (var / k).sqrt(),
-                runs: v.len(),
-            }
-        })
-        .collect())
+    Ok(out)
 }
 
-/// The verdicts of one α: the local d_f at the largest well-filled mass
-/// against 1/(1 − α) (judged, ±0.1 and 3 σ), its minimum over m ≥ 10
-/// against 2 and the largest cluster's share at the last s (reported).
+/// The largest standard error (over runs) of a judged local d_f: a third
+/// of the ±0.1 allowed, so that a pass or a fail is not the scatter's.
+const TOP_SE_MAX: f64 = 0.1 / 3.0;
+
+/// The verdicts of one α: the local d_f at the largest mass whose pair of
+/// bins is well filled in every run (≥ 1000 clusters each and a local
+/// d_f error ≤ 0.1: below the top of each run's default d_f window) and
+/// known over the runs to [`TOP_SE_MAX`], against 1/(1 − α) (judged, ±0.1);
+/// its minimum over m ≥ 10 against 2 and the largest cluster's share at
+/// the last s (reported).
 fn verdicts(a: f64, n: u64, dirs: &[PathBuf], bins: &[Bin]) -> Result<Vec<Verdict>> {
     const CASE: &str = "asymptote";
     let theory = smolsed_kernel::self_consistent_df(a);
@@ -176,14 +188,18 @@ fn verdicts(a: f64, n: u64, dirs: &[PathBuf], bins: &[Bin]) -> Result<Vec<Verdic
     // bin and the next, where the local d_f of that pair sits: the pairs
     // of well-filled bins lie a factor ~2 below
     let filled: Vec<&Bin> = bins.iter().filter(|b| b.m < 0.8 * top).collect();
-    let last = filled
+    let top_filled = filled
         .last()
         .ok_or_else(|| usage(format!("α = {a}: no local d_f below m = {top:.0}")))?;
+    // judged at the largest such mass known well enough; reported, not
+    // judged, when none is (too few runs agree)
+    let known = filled.iter().rev().find(|b| b.se <= TOP_SE_MAX);
+    let last = known.unwrap_or(top_filled);
     let top_v = claim(
         CASE,
         format!("alpha={a:.3}/local-df-top"),
         format!(
-            "particles α = {a}, {n} rods × {runs} runs to s = {:.0}: the local d_f at m ≈ {:.3e}, between the two largest mass bins that hold ≥ 1000 clusters in every run",
+            "particles α = {a}, {n} rods × {runs} runs to s = {:.0}: the local d_f at m ≈ {:.3e}, the largest mass whose bins are well filled in every run (≥ 1000 clusters) and whose local d_f is known to ±{TOP_SE_MAX:.3}",
             n as f64 / RODS_PER_S,
             last.m
         ),
@@ -199,8 +215,11 @@ fn verdicts(a: f64, n: u64, dirs: &[PathBuf], bins: &[Bin]) -> Result<Vec<Verdic
         last.df - theory,
         (last.df - theory).abs() / last.se
     ))
-    .tolerance("±0.1", Some(0.1))
-    .judged((last.df - theory).abs() <= 0.1);
+    .tolerance("±0.1", Some(0.1));
+    let top_v = match known {
+        Some(_) => top_v.judged((last.df - theory).abs() <= 0.1),
+        None => top_v,
+    };
     let low = filled
         .iter()
         .filter(|b| b.m >= 10.0)
@@ -208,16 +227,25 @@ fn verdicts(a: f64, n: u64, dirs: &[PathBuf], bins: &[Bin]) -> Result<Vec<Verdic
         .copied()
         .copied()
         .unwrap_or(**last);
+    let low_text = if low.m >= 10.0 {
+        format!("the smallest local d_f over m ≥ 10, at m ≈ {:.3e}", low.m)
+    } else {
+        format!(
+            "no local d_f at m ≥ 10; the judged one, at m ≈ {:.3e}",
+            low.m
+        )
+    };
     let min_v = claim(
         CASE,
         format!("alpha={a:.3}/local-df-min"),
-        format!(
-            "particles α = {a}, {n} rods × {runs}: the smallest local d_f over m ≥ 10, at m ≈ {:.3e}",
-            low.m
-        ),
+        format!("particles α = {a}, {n} rods × {runs}: {low_text}"),
     )
     .reference("eq. 11's lower bound 2", Some(2.0))
-    .ours(format!("{:.3} ± {:.3}", low.df, low.se), low.df, Some(low.se))
+    .ours(
+        format!("{:.3} ± {:.3}", low.df, low.se),
+        low.df,
+        Some(low.se),
+    )
     .error(format!("{:+.3}", low.df - 2.0));
     let mean = shares.iter().sum::<f64>() / runs as f64;
     let largest_v = claim(
@@ -247,9 +275,12 @@ fn df_against_alpha(results: &Path, res: &Path, own: &[Verdict]) -> Result<()> {
         let file = results.join(case).join("verdict.json");
         if file.is_file() {
             // a case's results from a build before the verdicts carried
-            // their ids and numbers (a bare list) have nothing to draw
-            if let Ok(v) = serde_json::from_value::<Vec<Verdict>>(json(&file)?["verdicts"].clone())
-            {
+            // their ids and numbers (a bare list), or a file that cannot be
+            // read, have nothing to draw: the figure goes without them
+            let read = json(&file)
+                .ok()
+                .and_then(|j| serde_json::from_value::<Vec<Verdict>>(j["verdicts"].clone()).ok());
+            if let Some(v) = read {
                 all.extend(v);
             }
         }
