@@ -143,7 +143,7 @@ fn combine(dirs: &[PathBuf]) -> Result<Vec<Bin>> {
         let (lo, hi) = tables.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), t| {
             (lo.min(t[i][0]), hi.max(t[i][0]))
         });
-        if !(hi <= std::f64::consts::SQRT_2 * lo) {
+        if hi.is_nan() || hi > std::f64::consts::SQRT_2 * lo {
             break;
         }
         let m = tables.iter().map(|t| t[i][0]).sum::<f64>() / k;
