@@ -92,3 +92,15 @@ fn kernel_matrix_size() {
     assert!(m.len() > 4);
     assert!(!m.is_empty());
 }
+
+/// A user kernel declares no degree of homogeneity unless it says so (the
+/// scaled tables would otherwise treat K(cx, cy) = K(x, y), which `Hump`
+/// is not: K(2, 2) = 8 against K(1, 1) = 5); a built-in homogeneous kernel
+/// declares its own.
+#[test]
+fn a_user_kernel_has_no_homogeneity_degree_by_default() {
+    let k = Hump::default();
+    assert_eq!(k.homogeneity_degree(), None);
+    assert_eq!((k.rate(1.0, 1.0), k.rate(2.0, 2.0)), (5.0, 8.0));
+    assert_eq!(BuiltinKernel::Sum.homogeneity_degree(), Some(1.0));
+}

@@ -144,3 +144,60 @@ fn default_exact_below_is_the_smallest_that_keeps_cells_a_monomer_wide() {
     assert_eq!(GridSpec::default_exact_below(100), 43);
     assert_eq!(GridSpec::default_exact_below(1000), 434);
 }
+
+/// The rates at one x and many y (the tables' batched path) are the
+/// hand-computed values above, for the fall-speed kernel with its own d_f
+/// (1/d_f = 0.45: a wrong `1/d_f` changes every value) and with d_f = 2, and
+/// K(x, y) by hand for the closed-form kernels.
+#[test]
+fn rates_from_one_mass_are_the_hand_computed_values() {
+    let own = BuiltinKernel::diffsed(0.55, None).unwrap();
+    let mut out = [0.0; 2];
+    own.rates_from(1.0, &[2.0, 1.0], &mut out);
+    close(out[0], 0.40179835784513813594, "K(1, 2), d_f = 20/9");
+    assert_eq!(out[1], 0.0, "K(1, 1) of equal masses");
+    own.rates_from(10.0, &[1000.0, 10.0], &mut out);
+    close(out[0], 467.81102285839502709, "K(10, 1000), d_f = 20/9");
+    let fixed = BuiltinKernel::diffsed(0.55, Some(2.0)).unwrap();
+    fixed.rates_from(3.0, &[7.0, 1.0], &mut out);
+    close(out[0], 0.8762062119689141512, "K(3, 7), d_f = 2");
+    close(
+        out[1],
+        fixed.rate(3.0, 1.0),
+        "K(3, 1) by the one-pair path, d_f = 2",
+    );
+    for (k, want) in [
+        (BuiltinKernel::Constant, [1.0, 1.0]),
+        (BuiltinKernel::Sum, [5.0, 9.0]),
+        (BuiltinKernel::Product, [6.0, 18.0]),
+    ] {
+        k.rates_from(3.0, &[2.0, 6.0], &mut out);
+        assert_eq!(out, want, "{k:?}");
+    }
+}
+
+/// A bin's width: 1 for an exact mass ([k − ½, k + ½)); lo (10^{1/B} − 1)
+/// for a geometric cell of B per decade; and the widths of all bins add up
+/// to the grid's span, top edge less ½ (the bins tile it).
+#[test]
+fn bin_widths_are_their_spans() {
+    let spec = GridSpec {
+        exact_below: 20,
+        bins_per_decade: 20,
+        max_mass: None,
+    };
+    let g = MassGrid::new(spec, 1e4).unwrap();
+    let ratio = 10f64.powf(1.0 / 20.0) - 1.0;
+    let mut total = 0.0;
+    for b in g.bins() {
+        match b.kind {
+            BinKind::Exact => assert_eq!(b.width(), 1.0, "{b:?}"),
+            BinKind::Cell => {
+                assert!((b.width() / (b.lo * ratio) - 1.0).abs() < 1e-12, "{b:?}")
+            }
+        }
+        total += b.width();
+    }
+    let span = g.bins().last().unwrap().hi - 0.5;
+    assert!((total / span - 1.0).abs() < 1e-12, "{total} against {span}");
+}
