@@ -358,3 +358,20 @@ impl SplitMix64 {
         z ^ (z >> 31)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::SplitMix64;
+
+    /// The bootstrap's generator is SplitMix64 (Steele, Lea & Flood 2014):
+    /// from state 0 its first outputs are the reference implementation's
+    /// 0xe220a8397b1dcdaf, 0x6e789e6aa1b965f4, 0x06c45d188009454f.
+    #[test]
+    fn splitmix64_gives_the_reference_sequence() {
+        let mut r = SplitMix64(0);
+        assert_eq!(
+            [r.next(), r.next(), r.next()],
+            [0xe220a8397b1dcdaf, 0x6e789e6aa1b965f4, 0x06c45d188009454f]
+        );
+    }
+}

@@ -337,3 +337,31 @@ fn interp_log(curve: &[ScalingPoint], lx: f64) -> Option<f64> {
     let (a, b) = (pts[k - 1], pts[k]);
     Some(a.1 + (b.1 - a.1) * (lx - a.0) / (b.0 - a.0))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{ScalingPoint, interp_log};
+
+    fn point(x: f64, phi: f64) -> ScalingPoint {
+        ScalingPoint {
+            x,
+            phi,
+            x_lo: 0.9 * x,
+            dx: 0.2 * x,
+        }
+    }
+
+    /// ln φ interpolated linearly in (ln x, ln φ): φ = 1/x through x = 1, 2,
+    /// 4 gives ln φ = −ln x at every x of [1, 4], its two ends included, and
+    /// nothing outside.
+    #[test]
+    fn interpolation_holds_at_the_ends_of_the_curve() {
+        let curve = [point(1.0, 1.0), point(2.0, 0.5), point(4.0, 0.25)];
+        for x in [1.0f64, 1.5, 2.0, 3.0, 4.0] {
+            let got = interp_log(&curve, x.ln()).unwrap();
+            assert!((got + x.ln()).abs() < 1e-12, "x = {x}: {got}");
+        }
+        assert_eq!(interp_log(&curve, 0.5f64.ln()), None);
+        assert_eq!(interp_log(&curve, 5.0f64.ln()), None);
+    }
+}

@@ -137,6 +137,10 @@ mod tests {
         }
         assert_eq!(mean_se([0.0, 0.0].into_iter()), (0.0, 0.0));
         assert!(mean_se([5.0].into_iter()).1.is_nan());
+        // an infinite moment keeps an infinite mean (a remainder would be NaN)
+        let (m, se) = mean_se([f64::INFINITY, f64::INFINITY].into_iter());
+        assert_eq!(m, f64::INFINITY);
+        assert!(se.is_nan());
     }
 }
 

@@ -463,35 +463,55 @@ mod tests {
     /// The row sums kept up to date event by event equal the row sums
     /// computed from scratch, `R_c = Σ_d K̂_cd (n_d − δ_cd)`, after every
     /// proposal (before the periodic resync at 4096 events could hide a
-    /// wrong update).
+    /// wrong update). One cluster of mass 4096 among the rods puts the top
+    /// class high from the start, so merges land in empty classes below it
+    /// as well as empty classes (both updates exercised); on the fall-speed
+    /// kernel and on the sum kernel, whose K̂_cc > 0 for every class (the
+    /// fall-speed kernel vanishes for equal masses, so its single-mass
+    /// classes have K̂_cc = 0 and would not show a wrong −K̂_cc).
     #[test]
     fn incremental_row_sums_equal_the_row_sums_from_scratch() {
-        let kernel: Arc<dyn Kernel> = Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap());
-        let masses: Vec<u64> = (0..8000).map(|i| 1 + (i % 2)).collect();
-        let rng = Xoshiro256PlusPlus::seed_from_u64(7);
-        let mut p = Process::new(kernel, &masses, 8000.0, rng);
-        let mut emptied = 0;
-        while p.counters.events < 4000 {
-            let t = p.next_proposal_time().unwrap();
-            let occupied = p.members.iter().filter(|m| !m.is_empty()).count();
-            p.attempt(t).unwrap();
-            if p.members.iter().filter(|m| !m.is_empty()).count() < occupied {
-                emptied += 1;
+        let kernels: [Arc<dyn Kernel>; 2] = [
+            Arc::new(BuiltinKernel::diffsed(0.55, None).unwrap()),
+            Arc::new(BuiltinKernel::Sum),
+        ];
+        for kernel in kernels {
+            let mut masses: Vec<u64> = (0..8000).map(|i| 1 + (i % 2)).collect();
+            masses.push(4096);
+            let rng = Xoshiro256PlusPlus::seed_from_u64(7);
+            let mut p = Process::new(kernel, &masses, 8000.0, rng);
+            let (mut emptied, mut filled_below_top) = (0, 0);
+            while p.counters.events < 4000 {
+                let t = p.next_proposal_time().unwrap();
+                let occupied = p.members.iter().filter(|m| !m.is_empty()).count();
+                let top = p.top_class;
+                p.attempt(t).unwrap();
+                let now = p.members.iter().filter(|m| !m.is_empty()).count();
+                if now < occupied {
+                    emptied += 1;
+                }
+                if now > occupied && p.top_class == top {
+                    filled_below_top += 1;
+                }
+                for c in 0..=p.top_class {
+                    let scale: f64 = (0..=p.top_class)
+                        .map(|d| p.bound[c * p.n_classes + d] * p.members[d].len() as f64)
+                        .sum::<f64>()
+                        .max(1.0);
+                    let (kept, fresh) = (p.row[c], p.row_of(c));
+                    assert!(
+                        (kept - fresh).abs() <= 1e-9 * scale,
+                        "event {}: class {c} row {kept} against {fresh}",
+                        p.counters.events
+                    );
+                }
             }
-            for c in 0..=p.top_class {
-                let scale: f64 = (0..=p.top_class)
-                    .map(|d| p.bound[c * p.n_classes + d] * p.members[d].len() as f64)
-                    .sum::<f64>()
-                    .max(1.0);
-                let (kept, fresh) = (p.row[c], p.row_of(c));
-                assert!(
-                    (kept - fresh).abs() <= 1e-9 * scale,
-                    "event {}: class {c} row {kept} against {fresh}",
-                    p.counters.events
-                );
-            }
+            // classes did empty on the way and empty classes below the top
+            // did fill, so both updates were exercised
+            assert!(
+                emptied > 0 && filled_below_top > 0,
+                "{emptied} {filled_below_top}"
+            );
         }
-        // classes did empty on the way, so the update on emptying was exercised
-        assert!(emptied > 0);
     }
 }

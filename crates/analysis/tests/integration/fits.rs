@@ -191,3 +191,63 @@ fn tail_fit_errors_match_the_scatter_of_independent_fits() {
     assert!((ratio_theta - 1.0).abs() < 0.15, "θ ratio {ratio_theta}");
     assert!((ratio_delta - 1.0).abs() < 0.15, "δ ratio {ratio_delta}");
 }
+
+/// τ predicted by the scaling theory by hand: 2 − p_λ/w for μ = 0 and for
+/// μ > 0, 2 + p_λ/w for μ < 0 (paper §IV).
+#[test]
+fn predicted_tau_by_hand() {
+    assert_eq!(smolsed_analysis::predicted_tau(0.5, 2.0, 0.0), 1.75);
+    assert_eq!(smolsed_analysis::predicted_tau(0.5, 2.0, 0.2), 1.75);
+    assert_eq!(smolsed_analysis::predicted_tau(0.5, 2.0, -0.3), 2.25);
+}
+
+/// A window inside the data's mass range that holds no bin (a gap in the
+/// masses) is too few points, not a window that misses the data.
+#[test]
+fn a_window_in_a_gap_of_the_data_is_too_few_points() {
+    let recs: Vec<ClusterRecord> = [1.0, 1.5, 64.0, 100.0]
+        .iter()
+        .flat_map(|&m| {
+            (0..10).map(move |_| ClusterRecord {
+                run: 0,
+                mass: m,
+                rg: f64::sqrt(m),
+            })
+        })
+        .collect();
+    match fit_df(&recs, (8.0, 16.0), 0) {
+        Err(AnalysisError::TooFewPoints { found: 0, .. }) => {}
+        other => panic!("{other:?}"),
+    }
+}
+
+/// The default d_f window needs three factor-2 bins from m = 10 up: bins
+/// of 2000 clusters each with R_g = √m at masses 3, 6, 12, 24 give two
+/// (no window); one more bin (48) gives three, the window [√72, 96].
+#[test]
+fn the_default_window_needs_three_bins() {
+    let bins = |masses: &[f64]| -> Vec<smolsed_analysis::MassBin> {
+        masses
+            .iter()
+            .map(|&m| smolsed_analysis::MassBin {
+                m_lo: m / 1.5,
+                m_hi: m * 4.0 / 3.0,
+                ln_m: f64::ln(m),
+                ln_rg: 0.5 * f64::ln(m),
+                ln_rg_err: 1e-3,
+                n: 2000,
+            })
+            .collect()
+    };
+    let two = bins(&[3.0, 6.0, 12.0, 24.0]);
+    let local = smolsed_analysis::local_df(&two);
+    assert_eq!(smolsed_analysis::asymptotic_df_window(&two, &local), None);
+    let three = bins(&[3.0, 6.0, 12.0, 24.0, 48.0]);
+    let local = smolsed_analysis::local_df(&three);
+    let (lo, hi) = smolsed_analysis::asymptotic_df_window(&three, &local).unwrap();
+    // from halfway in ln m between the bins 6 and 12 to twice the last, 48
+    assert!(
+        (lo - f64::sqrt(72.0)).abs() < 1e-9 && (hi - 96.0).abs() < 1e-9,
+        "{lo} {hi}"
+    );
+}

@@ -177,3 +177,41 @@ fn results_do_not_depend_on_threads() {
     assert_eq!(a.outputs, b.outputs);
     assert_ne!(a.outputs, c.outputs);
 }
+
+/// The total number n0 sets the volume of N particles (N/n0): the same
+/// seed at n0 = 4 makes the same events with every rate ×4, so t·n0 and
+/// M_k/n0 equal the n0 = 1 run's to rounding, on the constant kernel
+/// (the moments against the exact solution: the test above).
+#[test]
+fn the_total_number_is_the_scale_of_time_and_moments() {
+    let k: Arc<dyn Kernel> = Arc::new(BuiltinKernel::Constant);
+    let g = grid(1e5);
+    let at = |n0: f64| {
+        let o = EnsembleOptions {
+            n0,
+            ..options(20_000, 2, 7)
+        };
+        run_ensemble(
+            k.clone(),
+            &[(1, 1.0)],
+            &Outputs::Times(vec![1.0 / n0, 10.0 / n0]),
+            &g,
+            &o,
+            &|_, _| {},
+        )
+        .unwrap()
+    };
+    let (one, four) = (at(1.0), at(4.0));
+    for (a, b) in one.outputs.iter().zip(&four.outputs) {
+        assert!(
+            (b.t.0 * 4.0 / a.t.0 - 1.0).abs() < 1e-12,
+            "t {} against {}",
+            b.t.0,
+            a.t.0
+        );
+        for k in 0..3 {
+            let (x, y) = (a.moments[k].0, b.moments[k].0 / 4.0);
+            assert!((y / x - 1.0).abs() < 1e-12, "M{k}: {y} against {x}");
+        }
+    }
+}
