@@ -238,3 +238,47 @@ fn the_largest_cluster_is_the_largest_made_so_far() {
         assert!((m - em).abs() < 1e-15 && (se - ese).abs() < 1e-15, "{f:?}");
     }
 }
+
+/// The window-shift systematic by hand: one cluster per factor-2 bin at
+/// m = 1.5·2^k, ln R_g = ln m / 2 + 0.02 (ln m)² (so the slope drifts),
+/// a window over the bins k = 5 … 8: the shifted windows are 6 … 8, 5 … 7
+/// and 4 … 7, and d_f over each is 1 / the least-squares slope of ln R_g on
+/// ln m over its bins; the systematic is the largest change.
+#[test]
+fn the_window_shift_systematic_by_hand() {
+    let m = |k: i32| 1.5 * 2f64.powi(k);
+    let ln_rg = |lm: f64| 0.5 * lm + 0.02 * lm * lm;
+    let recs: Vec<ClusterRecord> = (0..10)
+        .map(|k| ClusterRecord {
+            run: 0,
+            mass: m(k),
+            rg: ln_rg(m(k).ln()).exp(),
+        })
+        .collect();
+    let df_over = |a: i32, b: i32| {
+        let pts: Vec<(f64, f64)> = (a..=b).map(|k| (m(k).ln(), ln_rg(m(k).ln()))).collect();
+        let n = pts.len() as f64;
+        let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+        let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        sxx / sxy
+    };
+    let (a, _) = fit_df_asymptotic(&recs, Some((40.0, 450.0)), 0).unwrap();
+    let base = df_over(5, 8);
+    assert!(
+        (a.fit.df - base).abs() < 1e-12,
+        "{} against {base}",
+        a.fit.df
+    );
+    let want = [df_over(6, 8), df_over(5, 7), df_over(4, 7)]
+        .iter()
+        .map(|d| (d - base).abs())
+        .fold(0.0, f64::max);
+    assert_eq!(a.shifted.len(), 3, "{:?}", a.shifted);
+    assert!(
+        want > 0.01 && (a.sys - want).abs() < 1e-12,
+        "{} against {want}",
+        a.sys
+    );
+}
