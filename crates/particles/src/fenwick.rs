@@ -147,6 +147,28 @@ mod tests {
         assert_eq!(f.sample(9.9), 4);
         f.set(4, 0.0);
         assert_eq!(f.total(), 6.0);
+        // each slot holds its own weight
+        assert_eq!(
+            (0..5).map(|i| f.get(i)).collect::<Vec<_>>(),
+            [1.0, 0.0, 2.0, 3.0, 0.0]
+        );
+    }
+
+    /// A target at or past the total (round-off in the caller) lands past
+    /// the last positive weight; the trailing zero-weight slots are skipped
+    /// backwards to it.
+    #[test]
+    fn trailing_zero_weights_are_never_sampled() {
+        let mut f = Fenwick::new(4);
+        for (i, w) in [1.0, 2.0, 0.0, 0.0].iter().enumerate() {
+            f.set(i, *w);
+        }
+        for target in [2.999_999, 3.0, 3.5] {
+            assert_eq!(f.sample(target), 1, "target {target}");
+        }
+        // all zero: the first slot, as documented
+        let z = Fenwick::new(3);
+        assert_eq!(z.sample(0.0), 0);
     }
 
     /// Appends and swap-removes keep every prefix sum equal to the direct

@@ -554,3 +554,50 @@ fn pick(w: &[f64], target: f64) -> usize {
     }
     last
 }
+
+#[cfg(test)]
+mod tests {
+    use super::SpeedClasses;
+    use rand::SeedableRng;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    /// Within one speed class the majorant draws a pair ∝ (r_i + r_j)², as the
+    /// mixture of "i ∝ r², j uniform among the others" (weight (n − 1) Σr²) and
+    /// "i, j ∝ r each" (weight (Σr)² − Σr²): three members of radii 1, 2, 3 in
+    /// one class give the pairs {1,2}, {1,3}, {2,3} with 9/50, 16/50, 25/50 of
+    /// 3·10⁵ proposals (each within 5 standard errors, ±0.0045; measured
+    /// |z| ≤ 2.5).
+    #[test]
+    fn pairs_within_a_speed_class_come_with_the_weight_of_their_radii() {
+        let mut classes = SpeedClasses::new(3);
+        for (i, r) in [1.0, 2.0, 3.0].into_iter().enumerate() {
+            classes.insert(i, r, 1.0 + 0.001 * i as f64);
+        }
+        classes.refresh();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+        let draws = 300_000;
+        let mut counts = [0usize; 3];
+        for _ in 0..draws {
+            let p = classes.propose(&mut rng);
+            let ((a, _), (b, _)) = p.pair.expect("a pair");
+            let pair = (a.min(b), a.max(b));
+            counts[match pair {
+                (0, 1) => 0,
+                (0, 2) => 1,
+                (1, 2) => 2,
+                other => panic!("{other:?}"),
+            }] += 1;
+        }
+        for (k, want) in [9.0 / 50.0, 16.0 / 50.0, 25.0 / 50.0]
+            .into_iter()
+            .enumerate()
+        {
+            let got = counts[k] as f64 / draws as f64;
+            let se = (want * (1.0 - want) / draws as f64).sqrt();
+            assert!(
+                (got - want).abs() < 5.0 * se,
+                "pair {k}: {got} against {want} ± {se}"
+            );
+        }
+    }
+}
