@@ -413,3 +413,37 @@ fn locate_crossing(sys: &Sectional, start: &State, end: &TrialStep, h: f64, targ
     }
     0.5 * (a + b)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cubic Hermite interpolant is exact on a cubic: y = t³ − 2t² + 3
+    /// (y′ = 3t² − 4t) from t = 1 to t = 3, at every fraction θ of the step.
+    #[test]
+    fn hermite_interpolation_is_exact_on_a_cubic() {
+        let y = |t: f64| t * t * t - 2.0 * t * t + 3.0;
+        let dy = |t: f64| 3.0 * t * t - 4.0 * t;
+        let (t0, h) = (1.0, 2.0);
+        let start = State {
+            t: t0,
+            y: vec![y(t0)],
+            f: vec![dy(t0)],
+            h,
+            controller: crate::controller::PiController::new(4),
+        };
+        let mut end = TrialStep::new(1);
+        end.y[0] = y(t0 + h);
+        end.f[0] = dy(t0 + h);
+        let mut out = [0.0];
+        for theta in [0.0, 0.1, 0.25, 0.5, 0.9, 1.0] {
+            hermite(&start, &end, h, theta, &mut out);
+            let want = y(t0 + theta * h);
+            assert!(
+                (out[0] - want).abs() < 1e-13,
+                "θ = {theta}: {} against {want}",
+                out[0]
+            );
+        }
+    }
+}
