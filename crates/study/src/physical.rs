@@ -680,13 +680,13 @@ pub fn read_spectrum_file(path: &std::path::Path) -> Result<smolsed_cloud::Spect
     let text = std::fs::read_to_string(path)
         .map_err(|e| invalid("init_file", format!("cannot read {}: {e}", path.display())))?;
     smolsed_cloud::Spectrum::from_csv(&text).map_err(|e| {
-        invalid(
-            "init_file",
-            format!(
-                "{}: {e} (a physical run reads its start as a size spectrum in SI, headed 'D [m],dNdD [m^-4]' or 'm [kg],n [m^-3 kg^-1]')",
-                path.display()
-            ),
-        )
+        // a header error names the accepted headers itself
+        let hint = if matches!(e, smolsed_cloud::CloudError::TableHeader { .. }) {
+            ""
+        } else {
+            " (a physical run reads its start as a size spectrum in SI, headed 'D [m],dNdD [m^-4]' or 'm [kg],n [m^-3 kg^-1]')"
+        };
+        invalid("init_file", format!("{}: {e}{hint}", path.display()))
     })
 }
 
