@@ -186,6 +186,26 @@ def test_a_size_spectrum_table_starts_a_physical_run_as_on_the_cli(tmp_path):
     with pytest.raises(ValueError, match="not both"):
         smolsed.run(temperature="-45C", pressure="300hPa", monomer_length="100um",
                     init_file=str(table), number="10/L", duration="30min")
+    # the same table as arrays in SI (D in m, dN/dD in m^-4): the run of the
+    # file to the rounding of the file's unit conversion (measured: equal)
+    d = np.array([r[0] for r in rows]) * 1e-6
+    n = np.array([float(f"{r[1]:e}") for r in rows]) * 1e9  # the file's digits
+    a = smolsed.run(temperature="-45C", pressure="300hPa", monomer_length="100um",
+                    init=(d, n), duration="30min")
+    for name in ("m0", "m1", "m2"):
+        np.testing.assert_allclose(a.moments[name], r.moments[name], rtol=1e-14, err_msg=name)
+    np.testing.assert_allclose(a.bulk["iwc_kg_m3"], r.bulk["iwc_kg_m3"], rtol=1e-14)
+    with pytest.raises(ValueError, match="below the monomer's size"):
+        smolsed.run(temperature="-45C", pressure="300hPa", monomer_length="100um",
+                    init=(d * 0.5, n), duration="30min")
+    # the particle simulation from the file, in Python as on the CLI
+    pargs = ["--temperature", "-45C", "--pressure", "300hPa", "--monomer-length", "100um",
+             "--init-file", str(table), "--monomers", "20000", "--runs", "1", "--s-values", "20"]
+    cli("particles", *pargs, "--out", str(tmp_path / "p"))
+    p = smolsed.particles(temperature="-45C", pressure="300hPa", monomer_length="100um",
+                          init_file=str(table), monomers=20000, runs=1, s_values=[20])
+    for name in ("moments", "distribution", "bulk"):
+        assert_same_table(getattr(p, name), tmp_path / "p" / f"{name}.csv")
 
 
 @needs_xarray

@@ -441,10 +441,22 @@ fn the_snowflake_guide_runs_as_written() {
         ));
     }
     std::fs::write(tmp.path().join("spectrum.csv"), table).unwrap();
-    assert_eq!(run_guide(tmp.path(), &guide), 7);
+    assert_eq!(run_guide(tmp.path(), &guide), 8);
     // its mean mass: mean D 400 µm (less the tail past 3 mm), 4 monomers
     let m1 = column(&tmp.path().join("cirrus-spectrum/moments.csv"), "m1");
     assert!((m1[0] - 4.0).abs() < 0.01, "{}", m1[0]);
+    // the particles from the same table: the same mean mass to the
+    // rounding of 10⁵ primaries (each whole mass within one of its share)
+    let p1 = column(
+        &tmp.path().join("cirrus-spectrum-particles/moments.csv"),
+        "m1",
+    );
+    assert!(
+        (p1[0] / m1[0] - 1.0).abs() < 1e-4,
+        "{} against {}",
+        p1[0],
+        m1[0]
+    );
     let n = column(&tmp.path().join("cirrus-ode/bulk.csv"), "n_m3");
     assert!(guide.contains("9.42·10³ m⁻³"));
     assert_eq!(format!("{:.2e}", n.last().unwrap()), "9.42e3");
@@ -795,7 +807,9 @@ fn a_crossover_particle_run_says_its_law() {
 /// number_per_m3 against the table's exact integral), its mass the run's
 /// M1 in monomer masses (the columns' mass ∝ D) and the ice water content,
 /// each to 1e-12 in the ODE; the Monte Carlo's M1 to its rounding of
-/// 10⁵ particles. Bad tables are refused in one line, nothing written.
+/// 10⁵ particles, and the particle simulation's (10⁵ columns of the whole
+/// masses the MC counts) equal to the MC's. Bad tables are refused in one
+/// line, nothing written.
 #[test]
 fn a_size_spectrum_table_starts_a_physical_run_with_its_number_and_mass() {
     let tmp = tempfile::tempdir().unwrap();
@@ -880,6 +894,41 @@ fn a_size_spectrum_table_starts_a_physical_run_with_its_number_and_mass() {
         (mc[0] / mean_mass - 1.0).abs() < 1e-4,
         "{} against {mean_mass}",
         mc[0]
+    );
+
+    // the particle simulation from the same table: its primaries are
+    // columns of the whole masses the Monte Carlo counts (the same
+    // rounding of the same projection), so with as many primaries as the
+    // MC's particles its M1 is the MC's, and its ice water content the
+    // table's to that rounding
+    let mut args = vec!["particles"];
+    args.extend(&cloud[..8]);
+    args.extend([
+        "--monomers",
+        "100000",
+        "--runs",
+        "1",
+        "--s-values",
+        "20",
+        "--out",
+        "particles",
+    ]);
+    ok(&smolsed(p, &args));
+    let particles = column(&p.join("particles/moments.csv"), "m1");
+    assert!(
+        (particles[0] / mc[0] - 1.0).abs() < 1e-12,
+        "particles' M1 {} against the MC's {}",
+        particles[0],
+        mc[0]
+    );
+    let meta = json(&p.join("particles/run.json"));
+    let start = meta["parameters"]["start"].as_array().unwrap();
+    assert_eq!(start[0][0].as_u64(), Some(1), "{start:?}");
+    let iwc = column(&p.join("particles/bulk.csv"), "iwc_kg_m3");
+    assert!(
+        (iwc[0] / expected_iwc - 1.0).abs() < 1e-4,
+        "{} against {expected_iwc}",
+        iwc[0]
     );
 
     // refused, naming the problem: the monomer's own size is the smallest

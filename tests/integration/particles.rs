@@ -489,3 +489,103 @@ fn the_clusters_left_bound_holds_for_the_runs() {
         );
     }
 }
+
+/// A spectrum start (`--init exponential:3`): each primary of whole mass k
+/// is a rod of length k, counted by largest remainder from the binned
+/// exponential p_k = q^{k−1} (1 − q), q = e^{−1/3} (computed here by hand:
+/// each count within one of its share N p_k). M1 per unit volume is the
+/// counts' mean mass exactly, and the close approaches by a time just past
+/// the start come at paper eq. 1's rate for those rods (r_enc = k/2, R_g =
+/// k/√12, v = k^α/R_g): R0 = (1/2V) Σ_kl c_k c_l π ((k + l)/2)² |v_k − v_l|,
+/// V = N. Measured 1.006 of R0 t (6094 approaches, a Poisson σ of 0.013;
+/// fewer by the clusters already joined, 1% at s = 1.01 s0); primaries of length 1
+/// whatever their mass, or masses 1 and 2 only, would give another rate.
+#[test]
+fn a_spectrum_start_makes_rods_of_its_whole_masses() {
+    let (n, alpha) = (100_000usize, 0.55f64);
+    let q = (-1.0f64 / 3.0).exp();
+    let shares: Vec<f64> = (1..=200)
+        .map(|k| n as f64 * q.powi(k - 1) * (1.0 - q))
+        .collect();
+    let mut counts: Vec<usize> = shares.iter().map(|s| s.floor() as usize).collect();
+    let mut order: Vec<usize> = (0..shares.len()).collect();
+    order.sort_by(|&a, &b| {
+        (shares[b] - shares[b].floor())
+            .total_cmp(&(shares[a] - shares[a].floor()))
+            .then(b.cmp(&a))
+    });
+    let left = n - counts.iter().sum::<usize>();
+    for &k in order.iter().take(left) {
+        counts[k] += 1;
+    }
+    let mass = |k: usize| (k + 1) as f64;
+    let m1: f64 = counts
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| c as f64 * mass(k))
+        .sum();
+    let m2: f64 = counts
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| c as f64 * mass(k) * mass(k))
+        .sum();
+    let s0 = m2 / m1;
+    let s = format!("{:.6}", 1.01 * s0);
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &[
+            "particles",
+            "--init",
+            "exponential:3",
+            "--monomers",
+            "100000",
+            "--runs",
+            "1",
+            "--s-values",
+            &s,
+            "--out",
+            "spectrum",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let meta: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("spectrum/run.json")).unwrap(),
+    )
+    .unwrap();
+    let moments = std::fs::read_to_string(tmp.path().join("spectrum/moments.csv")).unwrap();
+    let first: Vec<f64> = moments
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(
+        (first[2] / (m1 / n as f64) - 1.0).abs() < 1e-14,
+        "M1 {} against {}",
+        first[2],
+        m1 / n as f64
+    );
+    let speed = |k: f64| k.powf(alpha) / (k / 12f64.sqrt());
+    let mut r0 = 0.0;
+    for (a, &ca) in counts.iter().enumerate() {
+        for (b, &cb) in counts.iter().enumerate() {
+            let (ka, kb) = (mass(a), mass(b));
+            r0 += ca as f64
+                * cb as f64
+                * std::f64::consts::PI
+                * (0.5 * (ka + kb)).powi(2)
+                * (speed(ka) - speed(kb)).abs();
+        }
+    }
+    r0 /= 2.0 * n as f64;
+    let approaches = meta["counters"]["close_approaches"].as_f64().unwrap();
+    let ratio = approaches / (r0 * first[0]);
+    eprintln!("spectrum start: {approaches} approaches, {ratio:.4} of R0 t");
+    assert!(
+        (0.95..=1.02).contains(&ratio),
+        "{approaches} approaches by t = {}: {ratio} of R0 t",
+        first[0]
+    );
+}

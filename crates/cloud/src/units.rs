@@ -12,7 +12,7 @@
 //! |---|---|---|
 //! | temperature | 150–300 K | below the coldest tropopause (~180 K) with margin, up to the warm standard atmospheres; Sutherland's law is within 1% of measured air viscosity over it |
 //! | pressure | 1000–110000 Pa | 10 hPa (the mean free path, ~7 µm at 220 K, still below the smallest crystal) to above the highest sea-level pressures |
-//! | monomer length, width | 10⁻⁶–10⁻² m | 1 µm to 1 cm: every ice crystal |
+//! | monomer length, width; a spectrum's mean size | 10⁻⁶–10⁻² m | 1 µm to 1 cm: every ice crystal |
 //! | number concentration | 10⁻²–10¹⁰ m⁻³ | 10⁻⁵ to 10⁷ per litre: sparse precipitation to homogeneous freezing |
 //! | duration | 10⁻³–10⁷ s | up to about four months |
 //! | ice density | 100–1000 kg m⁻³ | porous to bulk ice (917) |
@@ -33,6 +33,9 @@ pub enum Quantity {
     MonomerLength,
     /// Monomer width across the hexagon's corners, m (as the length).
     MonomerWidth,
+    /// A size spectrum's mean or median size (a named start of a physical
+    /// run, `exponential:300um`), m (as the length).
+    SpectrumSize,
     /// Number concentration, m⁻³ (`/m3`, `/L`, `/cm3`, and `m-3`, `L-1`, `cm-3`).
     NumberConcentration,
     /// Duration, s (`s`, `min`, `h`).
@@ -184,6 +187,7 @@ impl Quantity {
             Quantity::Pressure => PRESSURE,
             Quantity::MonomerLength => length("monomer length"),
             Quantity::MonomerWidth => length("monomer width"),
+            Quantity::SpectrumSize => length("spectrum size"),
             Quantity::NumberConcentration => NUMBER,
             Quantity::Duration => DURATION,
             Quantity::IceDensity => density("ice density", 100.0, 1000.0),

@@ -351,6 +351,32 @@ impl Simulation {
         Self::from_clusters(clusters, config.fall, volume, rng)
     }
 
+    /// A system of primaries of the given lengths, in order: a rod of that
+    /// length, or a rosette of that arm length ([`Monomer::cluster`]), of
+    /// mass its rods × the length, each with a uniformly random orientation
+    /// from `rng`, at number density `n0` (the volume is their number over
+    /// `n0`): the start from a size spectrum, a primary of k monomer
+    /// lengths per draw.
+    pub fn of_lengths(
+        monomer: Monomer,
+        lengths: &[f64],
+        fall: FallSpeed,
+        n0: f64,
+        mut rng: Xoshiro256PlusPlus,
+    ) -> Self {
+        let clusters: Vec<Cluster> = lengths
+            .iter()
+            .map(|&length| {
+                let c = monomer.cluster(length);
+                let mass = c.rods().len() as f64 * length;
+                let rot = Rotation::random(&mut rng);
+                Cluster::with_mass(c.placed(&rot, Vec3::default()), mass)
+            })
+            .collect();
+        let volume = lengths.len() as f64 / n0;
+        Self::from_clusters(clusters, fall, volume, rng)
+    }
+
     /// A system of the given clusters in volume `volume`; the proposals'
     /// streams take their key from `rng`.
     pub fn from_clusters(

@@ -48,9 +48,46 @@ struct Spectrum {
 /// Its mass parameter (the mean or median) must be at least 1: masses
 /// below ½ do not exist, so a smaller one would be a nearly monodisperse
 /// start whose mean is not the one asked for.
-fn parameters(text: &str, name: &str, count: usize, what: &str) -> Result<Vec<f64>> {
+///
+/// The mass parameter may instead be a size with a unit (`300um`) when
+/// `size` is the monomer's size D₁ in m (a physical run): the monomer
+/// habit's crystals have m ∝ D, so a spectrum of mean size D in D is the
+/// spectrum of mean mass D/D₁ in monomer masses.
+fn parameters(
+    text: &str,
+    name: &str,
+    count: usize,
+    what: &str,
+    size: Option<f64>,
+) -> Result<Vec<f64>> {
     let parts: Vec<&str> = text.split(':').skip(1).collect();
-    let values: Vec<f64> = parts.iter().filter_map(|p| p.trim().parse().ok()).collect();
+    let at = if name == "gamma" { 1 } else { 0 };
+    let mut values = Vec::with_capacity(parts.len());
+    for (k, p) in parts.iter().enumerate() {
+        let p = p.trim();
+        if let Ok(v) = p.parse::<f64>() {
+            values.push(v);
+            continue;
+        }
+        let sized = k == at && p.starts_with(|c: char| c.is_ascii_digit() || c == '.');
+        match (sized, size) {
+            (true, Some(d1)) => {
+                let d =
+                    smolsed_cloud::units::parse(smolsed_cloud::units::Quantity::SpectrumSize, p)
+                        .map_err(|e| invalid("init", format!("'{text}': {e}")))?;
+                values.push(d / d1);
+            }
+            (true, None) => {
+                return Err(invalid(
+                    "init",
+                    format!(
+                        "'{text}': a size with a unit needs a physical run (the cloud options, which give the monomer's size); without them give the mass in monomer masses, e.g. {name}:20"
+                    ),
+                ));
+            }
+            _ => {}
+        }
+    }
     let example = match name {
         "exponential" => "exponential:20",
         "gamma" => "gamma:2:20",
@@ -84,18 +121,18 @@ fn parameters(text: &str, name: &str, count: usize, what: &str) -> Result<Vec<f6
 }
 
 /// The spectrum `text` names, `None` for a name of no spectrum.
-fn spectrum(text: &str) -> Result<Option<Spectrum>> {
+fn spectrum(text: &str, size: Option<f64>) -> Result<Option<Spectrum>> {
     let name = text.split(':').next().unwrap_or("");
     Ok(Some(match name {
         "exponential" => {
-            let mean = parameters(text, name, 1, "its mean mass μ")?[0];
+            let mean = parameters(text, name, 1, "its mean mass μ", size)?[0];
             Spectrum {
                 ln_f: Box::new(move |m| -m / mean),
                 past_mode: 1.0,
             }
         }
         "gamma" => {
-            let p = parameters(text, name, 2, "a shape k and a mean mass μ")?;
+            let p = parameters(text, name, 2, "a shape k and a mean mass μ", size)?;
             let (k, mean) = (p[0], p[1]);
             Spectrum {
                 ln_f: Box::new(move |m| (k - 1.0) * m.ln() - k * m / mean),
@@ -103,7 +140,7 @@ fn spectrum(text: &str) -> Result<Option<Spectrum>> {
             }
         }
         "lognormal" => {
-            let p = parameters(text, name, 2, "a median mass and a width σ (of ln m)")?;
+            let p = parameters(text, name, 2, "a median mass and a width σ (of ln m)", size)?;
             let (median, sigma) = (p[0], p[1]);
             Spectrum {
                 ln_f: Box::new(move |m| {
@@ -120,7 +157,16 @@ fn spectrum(text: &str) -> Result<Option<Spectrum>> {
 /// The start `text` names as whole masses and number fractions (summing
 /// to 1), or `None` if `text` names no spectrum.
 pub fn named_start(text: &str) -> Result<Option<Vec<(f64, f64)>>> {
-    let Some(s) = spectrum(text)? else {
+    named_start_sized(text, None)
+}
+
+/// [`named_start`] of a physical run whose monomer has the size `size`
+/// (m): the mean or median may be a size with a unit (`exponential:300um`,
+/// `gamma:2:0.5mm`, `lognormal:400um:0.6`), that many monomer sizes, which
+/// are as many monomer masses (m ∝ D); the spectrum in D is then f(D) ∝
+/// e^{−D/D̄}, … over D ≥ ½ D₁ (the half-monomer cut of every named start).
+pub fn named_start_sized(text: &str, size: Option<f64>) -> Result<Option<Vec<(f64, f64)>>> {
+    let Some(s) = spectrum(text, size)? else {
         return Ok(None);
     };
     // the log-density at the mode sets the scale, so no weight overflows
@@ -209,6 +255,39 @@ mod tests {
             );
             let total: f64 = p.iter().map(|p| p.1).sum();
             assert!((total - 1.0).abs() < 1e-14);
+        }
+    }
+
+    /// In a physical run a size is that many monomer sizes: exponential of
+    /// 300 µm over a monomer of 100 µm is exponential:3 (to the rounding
+    /// of 300 µm / 100 µm), and likewise for gamma's mean and the
+    /// log-normal's median; a size without a physical run, a size on a
+    /// shape or width, and a size out of range are refused.
+    #[test]
+    fn a_size_in_a_physical_run_is_in_monomer_sizes() {
+        use super::named_start_sized;
+        for (sized, plain) in [
+            ("exponential:300um", "exponential:3"),
+            ("gamma:2:0.5mm", "gamma:2:5"),
+            ("lognormal:400um:0.6", "lognormal:4:0.6"),
+        ] {
+            let a = named_start_sized(sized, Some(1e-4)).unwrap().unwrap();
+            let b = named_start(plain).unwrap().unwrap();
+            assert_eq!(a.len(), b.len(), "{sized}");
+            for (x, y) in a.iter().zip(&b) {
+                assert_eq!(x.0, y.0);
+                assert!((x.1 - y.1).abs() <= 1e-13 * y.1, "{sized}: {x:?} {y:?}");
+            }
+        }
+        for (bad, size) in [
+            ("exponential:300um", None),
+            ("gamma:2um:5", Some(1e-4)),
+            ("lognormal:400um:0.6um", Some(1e-4)),
+            ("exponential:3m", Some(1e-4)),
+            ("exponential:300parsec", Some(1e-4)),
+        ] {
+            let e = named_start_sized(bad, size).unwrap_err().to_string();
+            assert!(e.contains("init"), "{bad}: {e}");
         }
     }
 

@@ -660,8 +660,11 @@ impl RunOptions {
     /// Refuses the options set here that `engine` does not take.
     pub fn only(&self, engine: Engine) -> Result<()> {
         let refused = self.given().into_iter().find(|g| {
-            if *g == "user_kernel" || *g == "init_points" {
+            if *g == "user_kernel" {
                 return !Engines::KERNEL.has(engine);
+            }
+            if *g == "init_points" {
+                return false;
             }
             spec(g).is_none_or(|s| !s.applies_to(engine))
         });
@@ -749,16 +752,16 @@ run_options! {
         group: "Kernel",
         axis: true
     },
-    /// Initial condition: rods (equal numbers of masses 1 and 2), monodisperse, or a spectrum over the mass m (monomer units) made whole masses: exponential:MEAN (f ∝ e^(-m/MEAN)), gamma:SHAPE:MEAN (f ∝ m^(SHAPE-1) e^(-SHAPE m/MEAN)), lognormal:MEDIAN:SIGMA (SIGMA the width of ln m).
+    /// Initial condition: rods (equal numbers of masses 1 and 2), monodisperse, or a spectrum over the mass m (monomer units) made whole masses: exponential:MEAN (f ∝ e^(-m/MEAN)), gamma:SHAPE:MEAN (f ∝ m^(SHAPE-1) e^(-SHAPE m/MEAN)), lognormal:MEDIAN:SIGMA (SIGMA the width of ln m). In a physical run MEAN or MEDIAN may be a size with a unit (exponential:300um: that many monomer sizes D1, as many monomer masses since m ∝ D). The particle simulation makes each primary of whole mass k a rod of k monomer lengths (a rosette of arm k).
     init: String {
-        engines: Engines::KERNEL,
+        engines: Engines::ALL,
         kind: ValueKind::Name(&["rods", "monodisperse", "exponential:MEAN", "gamma:SHAPE:MEAN", "lognormal:MEDIAN:SIGMA"]),
         default: DefaultValue::Rule("rods"),
         group: "Kernel"
     },
     /// A start from a CSV file: columns m,n (numbers per unit volume at masses ≥ 1, monomer units) or m_lo,m_hi,n (numbers in mass bins, shared by each bin's whole masses); its total number is n0. In a physical run (the cloud options) a size spectrum in SI instead: header 'D [m],dNdD [m^-4]' or 'm [kg],n [m^-3 kg^-1]' (other units in the brackets: um, mm, L^-1 um^-1, g, ...), from the monomer's size up, its number the run's number concentration.
     init_file: PathOption {
-        engines: Engines::KERNEL,
+        engines: Engines::ALL,
         kind: ValueKind::Path,
         default: DefaultValue::Rule("none: the named init"),
         group: "Kernel"

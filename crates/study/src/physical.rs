@@ -76,15 +76,20 @@ impl Cloud {
                 "is needed by a physical run (the cloud options are given): the length of the smaller monomer, e.g. 100um",
             )
         })?;
-        // a size-spectrum table sets the number concentration itself
+        // a size-spectrum table (a file, or arrays) sets the number
+        // concentration itself
+        let table = o.init_file.is_some() || o.init_points.is_some();
         let number = match (m(o.number), &o.init_file) {
-            (Some(_), Some(_)) => {
+            (Some(_), _) if table => {
                 return Err(usage(
-                    "a physical run's size-spectrum table (`init_file`) sets the number concentration: give it or `number`, not both",
+                    "a physical run's size-spectrum table (`init_file`, or arrays D, dN/dD) sets the number concentration: give it or `number`, not both",
                 ));
             }
-            (Some(n), None) => n,
+            (Some(n), _) => n,
             (None, Some(path)) => read_spectrum_file(&path.0)?.total_number(),
+            (None, None) if o.init_points.is_some() => {
+                spectrum_arrays(o.init_points.as_deref().unwrap_or_default())?.total_number()
+            }
             (None, None) => {
                 return Err(invalid(
                     "number",
@@ -690,6 +695,17 @@ pub fn read_spectrum_file(path: &std::path::Path) -> Result<smolsed_cloud::Spect
     })
 }
 
+/// A size spectrum given as arrays in a physical run (`init=(D, dNdD)`
+/// from Python): D in m, dN/dD in m⁻⁴, checked row by row as a table file.
+pub fn spectrum_arrays(points: &[(f64, f64)]) -> Result<smolsed_cloud::Spectrum> {
+    smolsed_cloud::Spectrum::table(smolsed_cloud::Variable::Diameter, points).map_err(|e| {
+        invalid(
+            "init",
+            format!("the size spectrum (arrays D in m, dN/dD in m^-4): {e}"),
+        )
+    })
+}
+
 /// The start of a physical run from a size spectrum: whole masses k ≥ 1 (in
 /// monomer masses) and their numbers per unit volume in the run's units
 /// (`cloud.units`), conserving number and mass exactly: the part of the
@@ -700,13 +716,15 @@ pub fn read_spectrum_file(path: &std::path::Path) -> Result<smolsed_cloud::Spect
 /// of length D). A spectrum with number below the monomer's size (the
 /// model's smallest particle) or spanning more than
 /// [`SPECTRUM_START_MAX_MASS`] monomer masses is refused with its numbers
-/// and `path`, the file it came from. A table that starts above the
+/// and `path`, the file it came from, as a bad `param` (`init_file`, or
+/// `init` for arrays). A table that starts above the
 /// monomer's size shares its first interval's number with the masses
 /// around it, as any other (a table from 1.5 monomer sizes puts some at 1).
 pub fn spectrum_start(
     spectrum: &smolsed_cloud::Spectrum,
     cloud: &Cloud,
     path: &std::path::Path,
+    param: &'static str,
 ) -> Result<Vec<(f64, f64)>> {
     let relation = match spectrum.variable() {
         smolsed_cloud::Variable::Diameter => Some(cloud.problem.crystal.mass_dimension()),
@@ -714,7 +732,7 @@ pub fn spectrum_start(
     };
     let model = spectrum
         .in_model_units(relation, &cloud.units)
-        .map_err(|e| invalid("init_file", e.to_string()))?;
+        .map_err(|e| invalid(param, e.to_string()))?;
     let (unit, name) = match spectrum.variable() {
         smolsed_cloud::Variable::Diameter => (cloud.problem.crystal.max_dimension(), "size D"),
         smolsed_cloud::Variable::Mass => (cloud.units.mass_kg, "mass"),

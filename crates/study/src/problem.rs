@@ -211,28 +211,8 @@ impl KernelSetup {
             ));
         }
         let kernel = Self::kernel(o, kernel_name, cloud.as_ref())?;
-        if o.init_file.is_some() && o.init_points.is_some() {
-            return Err(usage("give a start as arrays or as a file, not both"));
-        }
-        let (from_file, from_spectrum) = match (&o.init_file, cloud.as_ref()) {
-            (Some(path), None) => (Some(read_init_file(&path.0)?), None),
-            (Some(path), Some(c)) => {
-                let spectrum = crate::physical::read_spectrum_file(&path.0)?;
-                (
-                    None,
-                    Some(crate::physical::spectrum_start(&spectrum, c, &path.0)?),
-                )
-            }
-            (None, _) => (None, None),
-        };
-        let (init, n0) = match (from_spectrum, from_file.as_ref().or(o.init_points.as_ref())) {
-            (Some(points), _) => Self::spectrum_points(o, points)?,
-            (None, Some(points)) => Self::init_points(o, points, cloud.is_some())?,
-            (None, None) => (
-                Self::init(o, &kernel)?,
-                n0_in_range(finite_positive("n0", o.n0.unwrap_or(1.0))?)?,
-            ),
-        };
+        let (init, n0) = Self::start(o, cloud.as_ref())?;
+        Self::check_start(&init, &kernel)?;
         let bins_per_decade = o.bins_per_decade.unwrap_or(DEFAULT_BINS_PER_DECADE);
         let grid = GridSpec {
             exact_below: o
@@ -311,13 +291,67 @@ impl KernelSetup {
         Ok(name)
     }
 
-    /// The initial condition, refused where the kernel vanishes on it
-    /// (differential sedimentation of equal masses).
-    fn init(o: &RunOptions, kernel: &KernelChoice) -> Result<Init> {
-        let init = match o.init.as_deref().unwrap_or("rods") {
+    /// The start the options give and its number n0: a file (a table of
+    /// masses, or a size spectrum in SI in a physical run), arrays, or a
+    /// named start (in a physical run its mean or median may be a size,
+    /// `exponential:300um`, which is that many monomer sizes: m ∝ D for the
+    /// monomer habit's crystals); shared by every engine.
+    pub(crate) fn start(
+        o: &RunOptions,
+        cloud: Option<&crate::physical::Cloud>,
+    ) -> Result<(Init, f64)> {
+        if o.init_file.is_some() && o.init_points.is_some() {
+            return Err(usage("give a start as arrays or as a file, not both"));
+        }
+        let (from_file, from_spectrum) = match (&o.init_file, cloud) {
+            (Some(path), None) => (Some(read_init_file(&path.0)?), None),
+            (Some(path), Some(c)) => {
+                let spectrum = crate::physical::read_spectrum_file(&path.0)?;
+                (
+                    None,
+                    Some(crate::physical::spectrum_start(
+                        &spectrum,
+                        c,
+                        &path.0,
+                        "init_file",
+                    )?),
+                )
+            }
+            (None, Some(c)) => match &o.init_points {
+                Some(points) => {
+                    let spectrum = crate::physical::spectrum_arrays(points)?;
+                    let place = std::path::Path::new("the arrays (D, dN/dD)");
+                    (
+                        None,
+                        Some(crate::physical::spectrum_start(
+                            &spectrum, c, place, "init",
+                        )?),
+                    )
+                }
+                None => (None, None),
+            },
+            (None, None) => (None, None),
+        };
+        Ok(
+            match (from_spectrum, from_file.as_ref().or(o.init_points.as_ref())) {
+                (Some(points), _) => Self::spectrum_points(o, points)?,
+                (None, Some(points)) => Self::init_points(o, points, cloud.is_some())?,
+                (None, None) => (
+                    Self::init(o, cloud)?,
+                    n0_in_range(finite_positive("n0", o.n0.unwrap_or(1.0))?)?,
+                ),
+            },
+        )
+    }
+
+    /// The named initial condition; in a physical run a size given as a
+    /// spectrum's mean or median is in units of the monomer's size.
+    fn init(o: &RunOptions, cloud: Option<&crate::physical::Cloud>) -> Result<Init> {
+        let size = cloud.map(|c| c.problem.crystal.max_dimension());
+        Ok(match o.init.as_deref().unwrap_or("rods") {
             "rods" => Init::Rods,
             "monodisperse" => Init::Monodisperse,
-            other => match crate::named_start::named_start(other)? {
+            other => match crate::named_start::named_start_sized(other, size)? {
                 Some(points) => Init::Points(points),
                 None => {
                     return Err(usage(format!(
@@ -325,17 +359,22 @@ impl KernelSetup {
                     )));
                 }
             },
-        };
+        })
+    }
+
+    /// Refuses a start the kernel vanishes on (differential sedimentation
+    /// of equal masses).
+    fn check_start(init: &Init, kernel: &KernelChoice) -> Result<()> {
         if matches!(
             kernel,
             KernelChoice::Builtin(BuiltinKernel::Diffsed { .. }) | KernelChoice::Crossover(_)
-        ) && init == Init::Monodisperse
+        ) && *init == Init::Monodisperse
         {
             return Err(usage(
                 "the diffsed kernel vanishes for equal masses: a monodisperse start never evolves (start from rods)",
             ));
         }
-        Ok(init)
+        Ok(())
     }
 
     /// The start of a physical run from a size-spectrum table: its points
@@ -739,6 +778,11 @@ pub struct ParticleProblem {
     pub crossover: Option<smolsed_kernel::FallSpeed>,
     /// The cloud of a physical run (absent for the dimensionless model).
     pub cloud: Option<Box<crate::physical::Cloud>>,
+    /// A start of primaries of whole monomer masses k (a rod of length k,
+    /// a rosette of arm length k) with their number fractions, in place of
+    /// the 1:2 mixture: a named spectrum, a table or a size spectrum in SI
+    /// made whole masses as for the mean field (`None`: the 1:2 mixture).
+    pub start: Option<Vec<(u64, f64)>>,
 }
 
 /// The particle simulation's `kernel` entry in `run.json`: no kernel, its α.
@@ -783,6 +827,10 @@ struct ParticleRecord {
     /// The cloud of a physical run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     cloud: Option<Box<crate::physical::Cloud>>,
+    /// The start's whole monomer masses and number fractions (absent for
+    /// the 1:2 mixture).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    start: Option<Vec<(u64, f64)>>,
 }
 
 impl From<ParticleProblem> for ParticleRecord {
@@ -805,6 +853,7 @@ impl From<ParticleProblem> for ParticleRecord {
             seed: p.seed,
             fall_speed: p.crossover,
             cloud: p.cloud,
+            start: p.start,
         }
     }
 }
@@ -820,6 +869,7 @@ impl From<ParticleRecord> for ParticleProblem {
             seed: r.seed,
             crossover: r.fall_speed,
             cloud: r.cloud,
+            start: r.start,
         }
     }
 }
@@ -861,6 +911,7 @@ impl ParticleProblem {
         let checked = if alpha == 0.0 { 1.0 } else { alpha };
         let law = crate::physical::fall_speed(o, cloud.as_deref(), checked)?;
         let crossover = matches!(law, smolsed_kernel::FallSpeed::Crossover { .. }).then_some(law);
+        let start = Self::start(o, cloud.as_deref(), monomer)?;
         let plan = ParticleProblem {
             alpha: if crossover.is_some() { f64::NAN } else { alpha },
             monomers,
@@ -870,10 +921,10 @@ impl ParticleProblem {
             seed: o.seed.unwrap_or(DEFAULT_SEED),
             crossover,
             cloud,
+            start,
         };
         let total_mass = plan.total_mass();
-        // s of the 1:2 mix: (1·1 + 1·4)/(1 + 2) = 5/3 per unit rod length
-        let s0 = 5.0 / 3.0;
+        let s0 = plan.s0();
         if plan.s_values[0] < s0 {
             return Err(usage(format!(
                 "s-value {} is below the initial s = {s0:.4}",
@@ -891,16 +942,89 @@ impl ParticleProblem {
         Ok(plan)
     }
 
-    /// Refuses a start whose two kinds of primary fall at one speed (no
-    /// close approach could happen): rods of any length at α = 1, as the
-    /// simulation's own check would find once its system is made.
+    /// The start of the options beside the 1:2 mixture (`init`,
+    /// `init_file`, `init_points`: the mean field's starts, whole masses
+    /// only), `None` for the mixture (`rods`, the default).
+    fn start(
+        o: &RunOptions,
+        cloud: Option<&crate::physical::Cloud>,
+        monomer: Monomer,
+    ) -> Result<Option<Vec<(u64, f64)>>> {
+        let (init, _) = KernelSetup::start(o, cloud)?;
+        if init == Init::Rods {
+            return Ok(None);
+        }
+        if monomer == Monomer::Mixed {
+            return Err(invalid(
+                "init",
+                "a start other than rods needs one kind of primary (rods or rosettes), not the mixed monomer",
+            ));
+        }
+        let mut whole = Vec::with_capacity(init.components().len());
+        for &(m, f) in init.components() {
+            if m.fract() != 0.0 || m > u32::MAX as f64 {
+                return Err(invalid(
+                    "init",
+                    format!(
+                        "mass {m}: the particle simulation starts from whole monomer masses (a rod of k monomer lengths, a rosette of arm k)"
+                    ),
+                ));
+            }
+            whole.push((m as u64, f));
+        }
+        Ok(Some(whole))
+    }
+
+    /// The primaries' masses (monomer units), in the order the simulation
+    /// makes them: the start's components counted by the Monte Carlo's
+    /// rounding ([`smolsed_mc::initial_masses`]: each within one primary of
+    /// its share, `monomers` in all), or the 1:2 mixture alternating
+    /// (mass 1 for even k, 2 for odd).
+    pub fn initial_masses(&self) -> Vec<u64> {
+        match &self.start {
+            Some(c) => smolsed_mc::initial_masses(c, self.monomers),
+            None => (0..self.monomers).map(|k| 1 + (k % 2) as u64).collect(),
+        }
+    }
+
+    /// Initial s = M2/M1 (monomer units): 5/3 for the 1:2 mixture.
+    pub fn s0(&self) -> f64 {
+        match &self.start {
+            None => 5.0 / 3.0,
+            Some(_) => {
+                let (m1, m2) = self
+                    .initial_masses()
+                    .iter()
+                    .fold((0.0, 0.0), |(a, b), &m| (a + m as f64, b + (m * m) as f64));
+                m2 / m1
+            }
+        }
+    }
+
+    /// Refuses a start whose primaries all fall at one speed (no close
+    /// approach could happen): rods of any length at α = 1, one mass only,
+    /// as the simulation's own check would find once its system is made.
     fn check_motion(&self) -> Result<()> {
         let fall = self.engine_fall_speed();
-        let speed = |k: usize| {
-            let (c, mass) = self.monomer.primary(k);
-            fall.speed(mass, c.rg)
+        let (a, b) = match &self.start {
+            None => {
+                let speed = |k: usize| {
+                    let (c, mass) = self.monomer.primary(k);
+                    fall.speed(mass, c.rg)
+                };
+                (speed(0), speed(1))
+            }
+            Some(components) => {
+                let speed = |m: u64| {
+                    let c = self.monomer.cluster(m as f64);
+                    fall.speed(c.rods().len() as f64 * m as f64, c.rg)
+                };
+                components
+                    .iter()
+                    .map(|&(m, _)| speed(m))
+                    .fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)))
+            }
         };
-        let (a, b) = (speed(0), speed(1));
         if (a - b).abs() <= 1e-12 * a.max(b) {
             return Err(usage(
                 smolsed_particles::ParticleError::NoRelativeMotion { speed: a }.to_string(),
@@ -950,9 +1074,13 @@ impl ParticleProblem {
         self.monomers as f64
     }
 
-    /// Total mass in monomer units: half the monomers of mass 1, half of 2.
+    /// Total mass in monomer units: half the monomers of mass 1, half of
+    /// 2, or the sum of the start's masses.
     pub fn total_mass(&self) -> f64 {
-        1.5 * self.monomers as f64
+        match &self.start {
+            None => 1.5 * self.monomers as f64,
+            Some(_) => self.initial_masses().iter().sum::<u64>() as f64,
+        }
     }
 
     /// The grid the distribution is binned on: the default hybrid grid.

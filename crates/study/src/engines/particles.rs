@@ -127,7 +127,14 @@ impl RunState {
         for _ in 0..r {
             rng.jump();
         }
-        let sim = Simulation::new(&config(plan), rng);
+        let sim = match &plan.start {
+            None => Simulation::new(&config(plan), rng),
+            Some(_) => {
+                let lengths: Vec<f64> = plan.initial_masses().iter().map(|&m| m as f64).collect();
+                let c = config(plan);
+                Simulation::of_lengths(c.monomer, &lengths, c.fall, c.n0, rng)
+            }
+        };
         sim.check_motion().map_err(|e| usage(e.to_string()))?;
         Ok(RunState {
             phase: Phase::Running(Box::new(sim)),

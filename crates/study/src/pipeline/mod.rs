@@ -481,7 +481,7 @@ fn tau_at_s(curves: &[Curve]) -> Vec<TauAtS> {
 
 /// The largest cluster's mass fraction at every output of a particle run
 /// (from clusters.csv: a cluster's mass in rod length, the run's mass
-/// 1.5 × monomers × the mass unit).
+/// its total mass in monomer units × the mass unit).
 fn largest_part(run: &RunData, curves: &[Curve]) -> Option<Vec<LargestAt>> {
     let p = run
         .particles
@@ -494,7 +494,7 @@ fn largest_part(run: &RunData, curves: &[Curve]) -> Option<Vec<LargestAt>> {
     let records: Vec<(usize, f64, f64)> = (0..c.run.len())
         .map(|k| (c.run[k], c.t[k], c.mass[k]))
         .collect();
-    let total = 1.5 * m.parameters.monomers as f64 * m.parameters.mass_unit();
+    let total = m.parameters.total_mass() * m.parameters.mass_unit();
     let times: Vec<f64> = curves.iter().map(|c| c.t).collect();
     let f = largest_fraction(&records, m.parameters.runs, &times, total);
     Some(
