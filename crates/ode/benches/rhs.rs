@@ -1,11 +1,14 @@
 //! Benchmarks: one right-hand side and one Jacobian as a function of the
-//! number of bins, the sum kernel to s = 10⁴, the default paper run, one
+//! number of bins, the sum kernel to s = 10⁴, the default paper run and the
+//! crossover kernel's run to the same s-values, one
 //! fully discrete right-hand side (direct and fft sums) for N = 512 …
 //! 65 536 masses, one hybrid right-hand side at 10 … 160 bins per decade,
 //! and the fully discrete 2048- and 16 384-mass runs.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use smolsed_kernel::{BuiltinKernel, GridSpec, Kernel, MassGrid};
+use smolsed_kernel::{
+    BuiltinKernel, CrossoverKernel, DragCurve, FallSpeed, GridSpec, Kernel, MassGrid,
+};
 use smolsed_ode::{
     Init, Method, Outputs, Problem, Scheme, Sectional, SolverOptions, SumMethod, solve_from_init,
 };
@@ -214,12 +217,21 @@ fn run_case(
     method: Method,
     sums: SumMethod,
 ) -> f64 {
+    run_kernel(Arc::new(kernel), init, outputs, method, sums)
+}
+
+fn run_kernel(
+    kern: Arc<dyn Kernel>,
+    init: Init,
+    outputs: &Outputs,
+    method: Method,
+    sums: SumMethod,
+) -> f64 {
     let spec = GridSpec {
         exact_below: 16,
         bins_per_decade: 20,
         max_mass: None,
     };
-    let kern: Arc<dyn Kernel> = Arc::new(kernel);
     let mut opt = SolverOptions::defaults(1.0);
     opt.method = method;
     opt.sums = sums;
@@ -260,6 +272,23 @@ fn whole_runs(c: &mut Criterion) {
             });
         }
     }
+    // the crossover kernel (not homogeneous: the general pair tables), the
+    // cirrus guide's rosettes (X₁ = 40.3, Böhm's curve, d_f = 2), from rods
+    // to the default s-values
+    let crossover: Arc<dyn Kernel> = Arc::new(
+        CrossoverKernel::new(FallSpeed::crossover(40.3, DragCurve::Boehm).unwrap(), 2.0).unwrap(),
+    );
+    group.bench_function("crossover_default_run/dopri54", |b| {
+        b.iter(|| {
+            run_kernel(
+                crossover.clone(),
+                Init::Rods,
+                &paper,
+                Method::Dopri54,
+                SumMethod::Auto,
+            )
+        })
+    });
     group.finish();
 }
 
