@@ -1,5 +1,7 @@
 //! `smolsed particles`: files, reproducibility, bad input.
 
+#[cfg(unix)]
+use crate::common::sigterm_once;
 use crate::common::{assert_refused, smolsed, smolsed_with_threads};
 
 #[test]
@@ -277,38 +279,12 @@ fn sigterm_writes_a_checkpoint_and_the_resumed_run_matches() {
 
     let mut signalled = RESUMABLE.to_vec();
     signalled.extend(["6", "--out", "signalled"]);
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_smolsed"))
-        .args(&signalled)
-        .current_dir(tmp.path())
-        .stderr(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    // wait until the run is under way (its checkpoint directory exists),
-    // at most a minute, and signal it at once: the stop handler is
-    // installed before the plan is written, and the run takes far longer
-    // than the wait for the signal
+    // signalled as soon as the run is under way (its checkpoint plan
+    // exists): the stop handler is installed before the plan is written,
+    // and the run takes far longer than the wait for the signal
     let plan = tmp.path().join("signalled/checkpoint/plan.json");
-    let mut child = child;
-    let waited = std::time::Instant::now();
-    while !plan.exists() {
-        if let Some(status) = child.try_wait().unwrap() {
-            panic!("the run ended ({status}) before it wrote its plan");
-        }
-        if waited.elapsed() > std::time::Duration::from_secs(60) {
-            child.kill().unwrap();
-            panic!("no plan.json after 60 s");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    let kill = std::process::Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
+    let (code, err) = sigterm_once(tmp.path(), &signalled, &|| plan.exists());
+    assert_eq!(code, Some(130), "{err}");
     let o = smolsed(tmp.path(), &["particles", "--resume", "signalled"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_same_results(&tmp.path().join("straight"), &tmp.path().join("signalled"));

@@ -3,6 +3,8 @@
 //! and redoes half-written ones; a particle scan split or stopped by a
 //! signal and resumed gives the whole scan's bytes; bad input is refused.
 
+#[cfg(unix)]
+use crate::common::sigterm_once;
 use crate::common::smolsed;
 use std::path::Path;
 
@@ -398,13 +400,6 @@ fn a_particle_scan_split_or_interrupted_gives_the_whole_scans_bytes() {
 
     let mut args = PARTICLE_SCAN.to_vec();
     args.extend(["--out", "stopped"]);
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_smolsed"))
-        .args(&args)
-        .current_dir(tmp.path())
-        .stderr(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
     // signalled as soon as a point's run is under way (its plan written):
     // the stop handler is installed before, and a point runs far longer
     let plan = |p: &str| {
@@ -413,25 +408,10 @@ fn a_particle_scan_split_or_interrupted_gives_the_whole_scans_bytes() {
             .join(p)
             .join("checkpoint/plan.json")
     };
-    let waited = std::time::Instant::now();
-    while !plan("alpha-0.550").exists() && !plan("alpha-0.600").exists() {
-        if let Some(status) = child.try_wait().unwrap() {
-            panic!("the scan ended ({status}) before a point wrote its plan");
-        }
-        if waited.elapsed() > std::time::Duration::from_secs(60) {
-            child.kill().unwrap();
-            panic!("no plan.json after 60 s");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    let kill = std::process::Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
+    let (code, err) = sigterm_once(tmp.path(), &args, &|| {
+        plan("alpha-0.550").exists() || plan("alpha-0.600").exists()
+    });
+    assert_eq!(code, Some(130), "{err}");
     assert!(
         plan("alpha-0.550").exists() || plan("alpha-0.600").exists(),
         "no checkpoint kept: {err}"

@@ -59,3 +59,42 @@ pub fn forget_digests(dir: &Path) {
     meta.as_object_mut().unwrap().remove("files");
     std::fs::write(&path, serde_json::to_string_pretty(&meta).unwrap()).unwrap();
 }
+
+/// Starts `smolsed ARGS` in `dir`, waits (at most a minute) until
+/// `under_way` holds — the run has written its plan, so its stop handler is
+/// installed — sends it SIGTERM and returns its exit code and stderr.
+#[cfg(unix)]
+pub fn sigterm_once(
+    dir: &Path,
+    args: &[&str],
+    under_way: &dyn Fn() -> bool,
+) -> (Option<i32>, String) {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_smolsed"))
+        .args(args)
+        .current_dir(dir)
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let waited = std::time::Instant::now();
+    while !under_way() {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the run ended ({status}) before it was under way");
+        }
+        if waited.elapsed() > std::time::Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("not under way after 60 s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
