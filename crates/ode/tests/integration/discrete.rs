@@ -91,6 +91,12 @@ impl Kernel for NotSeparable {
 /// sums to use several levels of squares.
 const N_REFERENCE: usize = 1500;
 
+/// The largest ratio of the fft squares' worst-case rounding bound to their
+/// rms size that `fft_gains_keep_their_relative_accuracy_through_the_far_tail`
+/// allows: about 5× the measured 825 (exponential profile; 207 and 455
+/// for the other two), the worst case's √L ‖x‖₁/‖x‖₂-like excess.
+const BOUND_OVER_RMS: f64 = 4000.0;
+
 /// One state of [`N_REFERENCE`] masses and its rates summed pair by pair
 /// from the kernel's `rate`.
 struct Reference {
@@ -517,6 +523,7 @@ fn fft_gains_keep_their_relative_accuracy_through_the_far_tail() {
         let d = sys.fft_gain_diagnostic(&u).unwrap();
         let (first, rms, last) = (&d.first, &d.rms, &d.gains);
         let mut floored = 0;
+        let mut worst_ratio = 0.0f64;
         for k in 2..=n {
             let (mut s, mut c) = (0.0f64, 0.0f64);
             for i in 1..=k / 2 {
@@ -561,7 +568,23 @@ fn fft_gains_keep_their_relative_accuracy_through_the_far_tail() {
                 (first[k] - want).abs(),
                 rms[k]
             );
+            // the worst-case bound holds the first pass's error, and is no
+            // looser than its formula makes it against the rms size
+            let bound = d.bound[k];
+            assert!(
+                (first[k] - want).abs() <= bound + 1e-13 * want + 1e-300,
+                "{name} k = {k}: first-pass error {:.2e} past its bound {bound:.2e}",
+                (first[k] - want).abs()
+            );
+            if rms[k] > 0.0 {
+                worst_ratio = worst_ratio.max(bound / rms[k]);
+            }
         }
+        eprintln!("{name}: worst bound / rms size {worst_ratio:.1}");
+        assert!(
+            worst_ratio <= BOUND_OVER_RMS,
+            "{name}: bound {worst_ratio:.1} × the rms size"
+        );
         // the front's far side lies below the floor: that branch is tested
         if *name == "steep front" {
             assert!(floored > 100, "{name}: {floored} bins below the floor");

@@ -451,3 +451,37 @@ fn gelation_time_is_the_limit_of_shrinking_growth_intervals() {
     assert_eq!(gelation_time(&growing), None);
     assert_eq!(gelation_time(&geometric[..GELATION_INTERVALS + 1]), None);
 }
+
+/// An uncapped grid grows when mass leaves its top, not only when its top
+/// half-decade fills: with a loose fill threshold (grow_threshold 0.05)
+/// the product kernel near its gel time t = 1 carries mass past the top
+/// before the top half-decade holds 5% of it, and the loss trigger
+/// (10⁻³ of the threshold, 5·10⁻⁵ of the mass) keeps what has left near
+/// that: measured 5.73·10⁻⁵ of the mass at t = 0.8 and 0.9, bound 2·10⁻⁴;
+/// with the trigger made unreachable (`… · threshold + total`, a mutant
+/// that survived the earlier tests) 1.5·10⁻⁴ and 5.9·10⁻³.
+#[test]
+fn an_uncapped_grid_grows_on_the_mass_leaving_its_top() {
+    use smolsed_ode::{Init, Outputs, solve_from_init};
+    let mut opt = SolverOptions::defaults(1.0);
+    opt.grow_threshold = 0.05;
+    let sol = solve_from_init(
+        &Problem {
+            spec: GridSpec {
+                exact_below: 16,
+                bins_per_decade: 20,
+                max_mass: None,
+            },
+            kernel: Arc::new(BuiltinKernel::Product),
+            scheme: Scheme::Galerkin,
+            init: Init::Monodisperse,
+            n0: 1.0,
+        },
+        &Outputs::Times(vec![0.5, 0.8, 0.9]),
+        &opt,
+        |_, _| {},
+    )
+    .unwrap();
+    let lost: Vec<f64> = sol.snapshots.iter().map(|s| s.lost_fraction).collect();
+    assert!(lost.iter().all(|&f| f <= 2e-4), "lost fractions {lost:?}");
+}
