@@ -83,10 +83,11 @@ pub fn validate(args: ValidateArgs) -> Result<(), StudyError> {
     let known = |v: &&Verdict| v.expected.as_ref().is_some_and(|e| e.holds) && v.pass != Some(true);
     let report = |case: &str, verdicts: &[Verdict], seconds: f64| {
         eprintln!(
-            "validate {case}: {} of {} pass, {} known to fail within their bands ({seconds:.1} s)",
+            "validate {case}: {} pass, {} fail ({} known to fail within their bands), {} reported ({seconds:.1} s)",
             verdicts.iter().filter(|v| v.pass == Some(true)).count(),
-            verdicts.len(),
+            verdicts.iter().filter(|v| v.pass == Some(false)).count(),
             verdicts.iter().filter(known).count(),
+            verdicts.iter().filter(|v| v.pass.is_none()).count(),
         );
     };
     let say = |m: &str| eprintln!("note: {m}");
