@@ -101,10 +101,15 @@ _NOTES = {
         "Or a pair ``(m, n)`` of arrays: point masses m (monomer units, "
         "≥ 1, increasing; whole for the Monte Carlo) and their numbers per "
         "unit volume n, whose total is n0 (so ``n0`` is not given with it); "
-        "``init=([1, 2], [0.5, 0.5])`` is ``init='rods'`` to the bit. "
+        "for the mean field ``init=([1, 2], [0.5, 0.5])`` is ``init='rods'`` "
+        "to the bit (the particles' mixture alternates its two kinds, a "
+        "start of points does not). "
         "Or ``(edges, n)`` with one more edge than numbers: the number per "
         "unit volume of each mass bin [edges[k], edges[k+1]), shared equally "
-        "by the whole masses in it."
+        "by the whole masses in it. In a physical run (the cloud keywords) "
+        "a pair ``(D, dNdD)`` is a measured size spectrum in SI: maximum "
+        "dimensions D in m from the monomer's size up, dN/dD in m^-4, its "
+        "number the run's number concentration (as ``init_file``)."
     ),
 }
 

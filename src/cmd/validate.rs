@@ -80,7 +80,8 @@ pub fn validate(args: ValidateArgs) -> Result<(), StudyError> {
         args.name,
         if opts.quick { " (quick)" } else { "" }
     );
-    let known = |v: &&Verdict| v.expected.as_ref().is_some_and(|e| e.holds) && v.pass != Some(true);
+    let known =
+        |v: &&Verdict| v.expected.as_ref().is_some_and(|e| e.holds) && v.pass == Some(false);
     let report = |case: &str, verdicts: &[Verdict], seconds: f64| {
         eprintln!(
             "validate {case}: {} pass, {} fail ({} known to fail within their bands), {} reported ({seconds:.1} s)",

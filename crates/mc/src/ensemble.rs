@@ -155,6 +155,21 @@ mod tests {
 /// many small components (a spectrum) keeps its shape, where giving the
 /// rest to the first component would pile it on the smallest mass.
 pub fn initial_masses(components: &[(u64, f64)], particles: usize) -> Vec<u64> {
+    let counts = initial_counts(components, particles);
+    let mut masses = Vec::with_capacity(particles);
+    // the components after the first, then the first: the order of every
+    // earlier run (it fixes which cluster a random index picks)
+    for c in (1..components.len()).chain(0..1) {
+        masses.extend(std::iter::repeat_n(components[c].0, counts[c]));
+    }
+    masses
+}
+
+/// How many of the N initial particles each component gets: the whole
+/// part of its share N·f, and one more for the components of the largest
+/// remainders (ties to the later component), N in all — the counts of
+/// [`initial_masses`].
+pub fn initial_counts(components: &[(u64, f64)], particles: usize) -> Vec<usize> {
     let shares: Vec<f64> = components
         .iter()
         .map(|&(_, f)| f * particles as f64)
@@ -169,13 +184,7 @@ pub fn initial_masses(components: &[(u64, f64)], particles: usize) -> Vec<u64> {
     for &c in order.iter().take(particles.saturating_sub(placed)) {
         counts[c] += 1;
     }
-    let mut masses = Vec::with_capacity(particles);
-    // the components after the first, then the first: the order of every
-    // earlier run (it fixes which cluster a random index picks)
-    for c in (1..components.len()).chain(0..1) {
-        masses.extend(std::iter::repeat_n(components[c].0, counts[c]));
-    }
-    masses
+    counts
 }
 
 /// Mean and standard error over runs of every output that all runs

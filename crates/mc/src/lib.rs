@@ -24,8 +24,8 @@ mod process;
 
 pub use classes::MassClasses;
 pub use ensemble::{
-    Ensemble, EnsembleOptions, OutputStats, StopReason, initial_masses, run_ensemble,
-    sampled_degree, summarise,
+    Ensemble, EnsembleOptions, OutputStats, StopReason, initial_counts, initial_masses,
+    run_ensemble, sampled_degree, summarise,
 };
 pub use error::McError;
 pub use process::{Counters, GEL_MIN_SOL, GEL_SEPARATION, GEL_SHARE, Process, RunOutput};

@@ -356,7 +356,8 @@ impl Simulation {
     /// mass its rods × the length, each with a uniformly random orientation
     /// from `rng`, at number density `n0` (the volume is their number over
     /// `n0`): the start from a size spectrum, a primary of k monomer
-    /// lengths per draw.
+    /// lengths per draw. For [`Monomer::Mixed`] every primary is a rosette
+    /// (the mixture's two kinds come only from [`Simulation::new`]).
     pub fn of_lengths(
         monomer: Monomer,
         lengths: &[f64],

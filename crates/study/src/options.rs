@@ -752,7 +752,7 @@ run_options! {
         group: "Kernel",
         axis: true
     },
-    /// Initial condition: rods (equal numbers of masses 1 and 2), monodisperse, or a spectrum over the mass m (monomer units) made whole masses: exponential:MEAN (f ∝ e^(-m/MEAN)), gamma:SHAPE:MEAN (f ∝ m^(SHAPE-1) e^(-SHAPE m/MEAN)), lognormal:MEDIAN:SIGMA (SIGMA the width of ln m). In a physical run MEAN or MEDIAN may be a size with a unit (exponential:300um: that many monomer sizes D1, as many monomer masses since m ∝ D). The particle simulation makes each primary of whole mass k a rod of k monomer lengths (a rosette of arm k).
+    /// Initial condition: rods (equal numbers of masses 1 and 2), monodisperse, or a spectrum over the mass m (monomer units) made whole masses: exponential:MEAN (f ∝ e^(-m/MEAN)), gamma:SHAPE:MEAN (f ∝ m^(SHAPE-1) e^(-SHAPE m/MEAN)), lognormal:MEDIAN:SIGMA (SIGMA the width of ln m). In a physical run MEAN or MEDIAN may be a size with a unit (exponential:300um: that many monomer sizes D1 — the monomer's maximum dimension, its length for columns, twice the arm for rosettes — as many monomer masses since m ∝ D). The particle simulation makes each primary of whole mass k a rod of k monomer lengths (a rosette of arm k).
     init: String {
         engines: Engines::ALL,
         kind: ValueKind::Name(&["rods", "monodisperse", "exponential:MEAN", "gamma:SHAPE:MEAN", "lognormal:MEDIAN:SIGMA"]),

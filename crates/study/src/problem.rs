@@ -383,7 +383,7 @@ impl KernelSetup {
     fn spectrum_points(o: &RunOptions, points: Vec<(f64, f64)>) -> Result<(Init, f64)> {
         if o.init.is_some() || o.n0.is_some() {
             return Err(usage(
-                "a size-spectrum table (`init_file`) sets the initial condition and the number: no named init or n0 besides it",
+                "a size-spectrum table (`init_file`, or arrays D, dN/dD) sets the initial condition and the number: no named init or n0 besides it",
             ));
         }
         let n0 = n0_in_range(finite_positive("n0", points.iter().map(|p| p.1).sum())?)?;
@@ -783,6 +783,10 @@ pub struct ParticleProblem {
     /// the 1:2 mixture: a named spectrum, a table or a size spectrum in SI
     /// made whole masses as for the mean field (`None`: the 1:2 mixture).
     pub start: Option<Vec<(u64, f64)>>,
+    /// Number density of the primaries: 1, or a start's total number
+    /// (a table or arrays of numbers per unit volume), as the mean field's
+    /// n0; the volume of a run is `monomers / n0`.
+    pub n0: f64,
 }
 
 /// The particle simulation's `kernel` entry in `run.json`: no kernel, its α.
@@ -836,7 +840,7 @@ struct ParticleRecord {
 impl From<ParticleProblem> for ParticleRecord {
     fn from(p: ParticleProblem) -> Self {
         ParticleRecord {
-            n0: 1.0,
+            n0: p.n0,
             volume: p.volume(),
             grid: p.grid(),
             kernel: ParticleKernel {
@@ -870,9 +874,18 @@ impl From<ParticleRecord> for ParticleProblem {
             crossover: r.fall_speed,
             cloud: r.cloud,
             start: r.start,
+            // run.json records n0 (1 before starts had their own)
+            n0: if r.n0.is_finite() && r.n0 > 0.0 {
+                r.n0
+            } else {
+                1.0
+            },
         }
     }
 }
+
+/// A particle start's whole masses (monomer units) and number fractions.
+type Components = Vec<(u64, f64)>;
 
 /// What the particle runs' `mass_unit` means for their files.
 const MASS_UNIT_IS: &str = "the rod length per monomer mass unit: moments.csv, distribution.csv and the s-values count mass in monomer units (a rosette of arm length L has mass L), clusters.csv, projections.csv and samples.csv in rod length";
@@ -911,7 +924,7 @@ impl ParticleProblem {
         let checked = if alpha == 0.0 { 1.0 } else { alpha };
         let law = crate::physical::fall_speed(o, cloud.as_deref(), checked)?;
         let crossover = matches!(law, smolsed_kernel::FallSpeed::Crossover { .. }).then_some(law);
-        let start = Self::start(o, cloud.as_deref(), monomer)?;
+        let (start, n0) = Self::start(o, cloud.as_deref(), monomer)?;
         let plan = ParticleProblem {
             alpha: if crossover.is_some() { f64::NAN } else { alpha },
             monomers,
@@ -922,6 +935,7 @@ impl ParticleProblem {
             crossover,
             cloud,
             start,
+            n0,
         };
         let total_mass = plan.total_mass();
         let s0 = plan.s0();
@@ -949,14 +963,20 @@ impl ParticleProblem {
         o: &RunOptions,
         cloud: Option<&crate::physical::Cloud>,
         monomer: Monomer,
-    ) -> Result<Option<Vec<(u64, f64)>>> {
-        let (init, _) = KernelSetup::start(o, cloud)?;
+    ) -> Result<(Option<Components>, f64)> {
+        let (init, n0) = KernelSetup::start(o, cloud)?;
         if init == Init::Rods {
-            return Ok(None);
+            return Ok((None, 1.0));
         }
+        // the option the start came from, for messages
+        let param = if o.init_file.is_some() {
+            "init_file"
+        } else {
+            "init"
+        };
         if monomer == Monomer::Mixed {
             return Err(invalid(
-                "init",
+                param,
                 "a start other than rods needs one kind of primary (rods or rosettes), not the mixed monomer",
             ));
         }
@@ -964,7 +984,7 @@ impl ParticleProblem {
         for &(m, f) in init.components() {
             if m.fract() != 0.0 || m > u32::MAX as f64 {
                 return Err(invalid(
-                    "init",
+                    param,
                     format!(
                         "mass {m}: the particle simulation starts from whole monomer masses (a rod of k monomer lengths, a rosette of arm k)"
                     ),
@@ -972,7 +992,21 @@ impl ParticleProblem {
             }
             whole.push((m as u64, f));
         }
-        Ok(Some(whole))
+        Ok((Some(whole), n0))
+    }
+
+    /// The start's whole masses (monomer units) and how many primaries
+    /// each gets ([`smolsed_mc::initial_counts`]: each within one of its
+    /// share, `monomers` in all); the 1:2 mixture's for no start.
+    pub fn initial_counts(&self) -> Vec<(u64, usize)> {
+        match &self.start {
+            Some(c) => c
+                .iter()
+                .map(|p| p.0)
+                .zip(smolsed_mc::initial_counts(c, self.monomers))
+                .collect(),
+            None => vec![(1, self.monomers.div_ceil(2)), (2, self.monomers / 2)],
+        }
     }
 
     /// The primaries' masses (monomer units), in the order the simulation
@@ -993,9 +1027,12 @@ impl ParticleProblem {
             None => 5.0 / 3.0,
             Some(_) => {
                 let (m1, m2) = self
-                    .initial_masses()
+                    .initial_counts()
                     .iter()
-                    .fold((0.0, 0.0), |(a, b), &m| (a + m as f64, b + (m * m) as f64));
+                    .fold((0.0, 0.0), |(a, b), &(m, c)| {
+                        let (m, c) = (m as f64, c as f64);
+                        (a + c * m, b + c * m * m)
+                    });
                 m2 / m1
             }
         }
@@ -1014,13 +1051,15 @@ impl ParticleProblem {
                 };
                 (speed(0), speed(1))
             }
-            Some(components) => {
+            Some(_) => {
                 let speed = |m: u64| {
                     let c = self.monomer.cluster(m as f64);
                     fall.speed(c.rods().len() as f64 * m as f64, c.rg)
                 };
-                components
+                // the masses that get a primary (a component may round to none)
+                self.initial_counts()
                     .iter()
+                    .filter(|p| p.1 > 0)
                     .map(|&(m, _)| speed(m))
                     .fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)))
             }
@@ -1068,10 +1107,10 @@ impl ParticleProblem {
         }
     }
 
-    /// The volume of a run, monomers / n0 with n0 = 1: counts per unit
-    /// volume are counts over it.
+    /// The volume of a run, monomers / n0 (n0 = 1 but for a start of
+    /// numbers per unit volume): counts per unit volume are counts over it.
     pub fn volume(&self) -> f64 {
-        self.monomers as f64
+        self.monomers as f64 / self.n0
     }
 
     /// Total mass in monomer units: half the monomers of mass 1, half of
@@ -1079,7 +1118,11 @@ impl ParticleProblem {
     pub fn total_mass(&self) -> f64 {
         match &self.start {
             None => 1.5 * self.monomers as f64,
-            Some(_) => self.initial_masses().iter().sum::<u64>() as f64,
+            Some(_) => self
+                .initial_counts()
+                .iter()
+                .map(|&(m, c)| m as f64 * c as f64)
+                .sum(),
         }
     }
 

@@ -103,7 +103,13 @@ impl EnsembleMemory {
         let projections: u64 = plan
             .s_values
             .iter()
-            .map(|&s| (n * clusters_left(plan.alpha, s)).ceil() as u64)
+            // the share left is fitted from the 1:2 start's s0 = 5/3: a
+            // spectrum start of larger s0 is that much earlier at a given s
+            .map(|&s| match plan.start {
+                Some(_) => s * (5.0 / 3.0) / plan.s0(),
+                None => s,
+            })
+            .map(|s| (n * clusters_left(plan.alpha, s)).ceil() as u64)
             .sum();
         let runs = plan.runs as u64;
         let at_once = at_once.clamp(1, plan.runs.max(1)) as u64;

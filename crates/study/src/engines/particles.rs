@@ -346,7 +346,7 @@ pub(crate) fn config(plan: &ParticleProblem) -> Config {
         monomer: plan.monomer,
         monomers: plan.monomers,
         fall: plan.engine_fall_speed(),
-        n0: 1.0,
+        n0: plan.n0,
     }
 }
 

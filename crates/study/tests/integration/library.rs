@@ -160,3 +160,75 @@ fn a_monte_carlo_run_in_memory_has_standard_errors() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A spectrum start's system as built, against counts by hand: rosettes
+/// of arm k (three rods of length k, mass 3k in rod length, k in monomer
+/// units) from `exponential:3`, each whole mass within one primary of its
+/// share N p_k, p_k = q^{k−1}(1 − q), q = e^{−1/3}: the built system's s
+/// (its clusters' own M2/M1 over the mass unit 3) is the hand s0 to
+/// rounding, and the primaries' speeds differ, so it can run. A rosette
+/// of mass k instead of 3k would give s0/3. A dimensionless table of
+/// numbers per unit volume sets n0 (the volume N/n0), as for the MC.
+#[test]
+fn a_spectrum_start_builds_the_primaries_it_counts() {
+    use smolsed_study::engines::particles::RunState;
+    let n = 5000usize;
+    let o = RunOptions {
+        monomers: Some(n as i64),
+        monomer: Some("rosettes".into()),
+        init: Some("exponential:3".into()),
+        s_values: Some(vec![20.0]),
+        ..Default::default()
+    };
+    let plan = ParticleProblem::resolve(&o).unwrap();
+    let q = (-1.0f64 / 3.0).exp();
+    let shares: Vec<f64> = (1..=200)
+        .map(|k| n as f64 * q.powi(k - 1) * (1.0 - q))
+        .collect();
+    let mut counts: Vec<usize> = shares.iter().map(|s| s.floor() as usize).collect();
+    let mut order: Vec<usize> = (0..shares.len()).collect();
+    order.sort_by(|&a, &b| {
+        (shares[b] - shares[b].floor())
+            .total_cmp(&(shares[a] - shares[a].floor()))
+            .then(b.cmp(&a))
+    });
+    let left = n - counts.iter().sum::<usize>();
+    for &k in order.iter().take(left) {
+        counts[k] += 1;
+    }
+    let (m1, m2) = counts
+        .iter()
+        .enumerate()
+        .fold((0.0, 0.0), |(a, b), (k, &c)| {
+            let m = (k + 1) as f64;
+            (a + c as f64 * m, b + c as f64 * m * m)
+        });
+    let state = RunState::new(&plan, 0).unwrap();
+    assert!(
+        (plan.s0() / (m2 / m1) - 1.0).abs() < 1e-14,
+        "{} {}",
+        plan.s0(),
+        m2 / m1
+    );
+    assert!(
+        (state.s(&plan) / (m2 / m1) - 1.0).abs() < 1e-12,
+        "built s {} against {}",
+        state.s(&plan),
+        m2 / m1
+    );
+    assert_eq!(plan.total_mass(), m1);
+    // numbers per unit volume summing to 4: n0 = 4, the volume N/4
+    let tmp = tempfile::tempdir().unwrap();
+    let table = tmp.path().join("start.csv");
+    std::fs::write(&table, "m,n\n1,2\n3,2\n").unwrap();
+    let o = RunOptions {
+        monomers: Some(1000),
+        init_file: Some(smolsed_study::options::PathOption(table)),
+        s_values: Some(vec![5.0]),
+        ..Default::default()
+    };
+    let plan = ParticleProblem::resolve(&o).unwrap();
+    assert_eq!(plan.n0, 4.0);
+    assert_eq!(plan.volume(), 250.0);
+    assert_eq!(plan.initial_counts(), vec![(1, 500), (3, 500)]);
+}
