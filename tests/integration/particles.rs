@@ -1,5 +1,7 @@
 //! `smolsed particles`: files, reproducibility, bad input.
 
+#[cfg(unix)]
+use crate::common::sigterm_once;
 use crate::common::{assert_refused, smolsed, smolsed_with_threads};
 
 #[test]
@@ -277,38 +279,12 @@ fn sigterm_writes_a_checkpoint_and_the_resumed_run_matches() {
 
     let mut signalled = RESUMABLE.to_vec();
     signalled.extend(["6", "--out", "signalled"]);
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_smolsed"))
-        .args(&signalled)
-        .current_dir(tmp.path())
-        .stderr(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    // wait until the run is under way (its checkpoint directory exists),
-    // at most a minute, and signal it at once: the stop handler is
-    // installed before the plan is written, and the run takes far longer
-    // than the wait for the signal
+    // signalled as soon as the run is under way (its checkpoint plan
+    // exists): the stop handler is installed before the plan is written,
+    // and the run takes far longer than the wait for the signal
     let plan = tmp.path().join("signalled/checkpoint/plan.json");
-    let mut child = child;
-    let waited = std::time::Instant::now();
-    while !plan.exists() {
-        if let Some(status) = child.try_wait().unwrap() {
-            panic!("the run ended ({status}) before it wrote its plan");
-        }
-        if waited.elapsed() > std::time::Duration::from_secs(60) {
-            child.kill().unwrap();
-            panic!("no plan.json after 60 s");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    let kill = std::process::Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
+    let (code, err) = sigterm_once(tmp.path(), &signalled, &|| plan.exists());
+    assert_eq!(code, Some(130), "{err}");
     let o = smolsed(tmp.path(), &["particles", "--resume", "signalled"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_same_results(&tmp.path().join("straight"), &tmp.path().join("signalled"));
@@ -488,4 +464,104 @@ fn the_clusters_left_bound_holds_for_the_runs() {
             1.0 / nearest
         );
     }
+}
+
+/// A spectrum start (`--init exponential:3`): each primary of whole mass k
+/// is a rod of length k, counted by largest remainder from the binned
+/// exponential p_k = q^{k−1} (1 − q), q = e^{−1/3} (computed here by hand:
+/// each count within one of its share N p_k). M1 per unit volume is the
+/// counts' mean mass exactly, and the close approaches by a time just past
+/// the start come at paper eq. 1's rate for those rods (r_enc = k/2, R_g =
+/// k/√12, v = k^α/R_g): R0 = (1/2V) Σ_kl c_k c_l π ((k + l)/2)² |v_k − v_l|,
+/// V = N. Measured 1.006 of R0 t (6094 approaches, a Poisson σ of 0.013;
+/// fewer by the clusters already joined, 1% at s = 1.01 s0); primaries of length 1
+/// whatever their mass, or masses 1 and 2 only, would give another rate.
+#[test]
+fn a_spectrum_start_makes_rods_of_its_whole_masses() {
+    let (n, alpha) = (100_000usize, 0.55f64);
+    let q = (-1.0f64 / 3.0).exp();
+    let shares: Vec<f64> = (1..=200)
+        .map(|k| n as f64 * q.powi(k - 1) * (1.0 - q))
+        .collect();
+    let mut counts: Vec<usize> = shares.iter().map(|s| s.floor() as usize).collect();
+    let mut order: Vec<usize> = (0..shares.len()).collect();
+    order.sort_by(|&a, &b| {
+        (shares[b] - shares[b].floor())
+            .total_cmp(&(shares[a] - shares[a].floor()))
+            .then(b.cmp(&a))
+    });
+    let left = n - counts.iter().sum::<usize>();
+    for &k in order.iter().take(left) {
+        counts[k] += 1;
+    }
+    let mass = |k: usize| (k + 1) as f64;
+    let m1: f64 = counts
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| c as f64 * mass(k))
+        .sum();
+    let m2: f64 = counts
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| c as f64 * mass(k) * mass(k))
+        .sum();
+    let s0 = m2 / m1;
+    let s = format!("{:.6}", 1.01 * s0);
+    let tmp = tempfile::tempdir().unwrap();
+    let o = smolsed(
+        tmp.path(),
+        &[
+            "particles",
+            "--init",
+            "exponential:3",
+            "--monomers",
+            "100000",
+            "--runs",
+            "1",
+            "--s-values",
+            &s,
+            "--out",
+            "spectrum",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let meta: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("spectrum/run.json")).unwrap(),
+    )
+    .unwrap();
+    let moments = std::fs::read_to_string(tmp.path().join("spectrum/moments.csv")).unwrap();
+    let first: Vec<f64> = moments
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(
+        (first[2] / (m1 / n as f64) - 1.0).abs() < 1e-14,
+        "M1 {} against {}",
+        first[2],
+        m1 / n as f64
+    );
+    let speed = |k: f64| k.powf(alpha) / (k / 12f64.sqrt());
+    let mut r0 = 0.0;
+    for (a, &ca) in counts.iter().enumerate() {
+        for (b, &cb) in counts.iter().enumerate() {
+            let (ka, kb) = (mass(a), mass(b));
+            r0 += ca as f64
+                * cb as f64
+                * std::f64::consts::PI
+                * (0.5 * (ka + kb)).powi(2)
+                * (speed(ka) - speed(kb)).abs();
+        }
+    }
+    r0 /= 2.0 * n as f64;
+    let approaches = meta["counters"]["close_approaches"].as_f64().unwrap();
+    let ratio = approaches / (r0 * first[0]);
+    eprintln!("spectrum start: {approaches} approaches, {ratio:.4} of R0 t");
+    assert!(
+        (0.95..=1.02).contains(&ratio),
+        "{approaches} approaches by t = {}: {ratio} of R0 t",
+        first[0]
+    );
 }
