@@ -958,4 +958,13 @@ fn a_size_spectrum_table_starts_a_physical_run_with_its_number_and_mass() {
     let cases: Vec<(&[&str], &str)> = cases.iter().map(|(a, n)| (a.as_slice(), *n)).collect();
     assert_refused(p, "run", &cases);
     assert_refused(p, "mc", &cases);
+    // the size spectrum without the cloud options: said to be one, for
+    // every engine; a size with a unit the same
+    let plain: &[(&[&str], &str)] = &[
+        (&["--init-file", "spectrum.csv"], "cloud options"),
+        (&["--init", "exponential:300um"], "physical run"),
+    ];
+    for engine in ["run", "mc", "particles"] {
+        assert_refused(p, engine, plain);
+    }
 }

@@ -74,7 +74,15 @@ fn parameters(
             (true, Some(d1)) => {
                 let d =
                     smolsed_cloud::units::parse(smolsed_cloud::units::Quantity::SpectrumSize, p)
-                        .map_err(|e| invalid("init", format!("'{text}': {e}")))?;
+                        .map_err(|e| match e {
+                            smolsed_cloud::CloudError::Unparsable { .. } => invalid(
+                                "init",
+                                format!(
+                                    "'{text}': '{p}' is no size: give a length in m, cm, mm or um (e.g. 300um), or a bare number, which is in monomer masses"
+                                ),
+                            ),
+                            e => invalid("init", format!("'{text}': {e}")),
+                        })?;
                 values.push(d / d1);
             }
             (true, None) => {

@@ -742,7 +742,7 @@ pub fn spectrum_start(
     let below = model.number_in(0.0, 1.0);
     if below > 1e-12 * total {
         return Err(invalid(
-            "init_file",
+            param,
             format!(
                 "{}: {:.3}% of the spectrum's number lies below the monomer's {name} {unit:.4e} (SI), which is the model's smallest particle: start the table there (its first row is at {lo:.4e})",
                 path.display(),
@@ -753,7 +753,7 @@ pub fn spectrum_start(
     let top = (hi / unit).ceil();
     if top.is_nan() || top > SPECTRUM_START_MAX_MASS {
         return Err(invalid(
-            "init_file",
+            param,
             format!(
                 "{}: the spectrum reaches {hi:.4e} (SI), {top:.3e} monomer masses, more than {SPECTRUM_START_MAX_MASS:e}",
                 path.display()

@@ -463,7 +463,7 @@ impl KernelSetup {
                     return Err(usage(format!(
                         "s-value {} is below the initial s = M2/M1 = {s0:.6} of the {} start",
                         s[0],
-                        if o.init_points.is_some() {
+                        if o.init_points.is_some() || o.init_file.is_some() {
                             "given"
                         } else {
                             o.init.as_deref().unwrap_or("rods")
@@ -941,8 +941,13 @@ impl ParticleProblem {
         let s0 = plan.s0();
         if plan.s_values[0] < s0 {
             return Err(usage(format!(
-                "s-value {} is below the initial s = {s0:.4}",
-                plan.s_values[0]
+                "s-value {} is below the initial s = M2/M1 = {s0:.4} of the {} start",
+                plan.s_values[0],
+                if plan.start.is_some() {
+                    "given"
+                } else {
+                    "rods"
+                }
             )));
         }
         let last = *plan.s_values.last().unwrap();
@@ -1209,6 +1214,19 @@ impl ConfigFile {
 /// naming the data line; the masses and numbers are checked as any start.
 pub fn read_init_file(path: &std::path::Path) -> Result<Vec<(f64, f64)>> {
     let csv = crate::run_dir::Csv::read(path)?;
+    // a size spectrum in SI (`D [um],dNdD [...]`, `m [kg],n [...]`) is for
+    // a physical run: say so rather than name a missing column
+    let spectrum = (!csv.has("n") && (csv.has_prefix("D [") || csv.has_prefix("dNdD")))
+        || (!csv.has("m") && !csv.has("m_lo") && csv.has_prefix("m ["));
+    if spectrum {
+        return Err(invalid(
+            "init_file",
+            format!(
+                "{} is a size spectrum in SI (units in its header): it is the start of a physical run, which needs the cloud options (--temperature, --pressure, --monomer-length, …); a dimensionless start has columns m,n or m_lo,m_hi,n",
+                path.display()
+            ),
+        ));
+    }
     let n = csv.f64("n")?;
     let bad = |row: usize, what: String| {
         invalid(

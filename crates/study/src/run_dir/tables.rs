@@ -768,6 +768,12 @@ impl Csv {
         self.headers.iter().any(|h| h == name)
     }
 
+    /// Whether a column's name starts with `prefix` (a header with units,
+    /// `D [um]`).
+    pub fn has_prefix(&self, prefix: &str) -> bool {
+        self.headers.iter().any(|h| h.starts_with(prefix))
+    }
+
     /// Number of data rows.
     pub fn rows(&self) -> usize {
         self.records.len()
