@@ -3,7 +3,7 @@
 //! crossover kernel's ODE and Monte Carlo agree, every cloud option refuses
 //! bad values in one line.
 
-use crate::common::{assert_one_line_refusal, assert_refused, smolsed};
+use crate::common::{assert_one_line_refusal, assert_refused, column, columns, smolsed};
 use serde_json::Value;
 use std::path::Path;
 
@@ -15,33 +15,6 @@ fn ok(o: &std::process::Output) -> String {
     let err = String::from_utf8_lossy(&o.stderr).to_string();
     assert!(o.status.success(), "{err}");
     err
-}
-
-/// The numeric columns of a CSV file, by name.
-fn columns(path: &Path) -> Vec<(String, Vec<f64>)> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
-    names
-        .iter()
-        .enumerate()
-        .map(|(k, n)| (n.clone(), rows.iter().map(|r| r[k]).collect()))
-        .collect()
-}
-
-fn column(path: &Path, name: &str) -> Vec<f64> {
-    columns(path)
-        .into_iter()
-        .find(|c| c.0 == name)
-        .unwrap_or_else(|| panic!("{} has no column {name}", path.display()))
-        .1
 }
 
 /// The cirrus options with the power law: the cloud sets the units only.

@@ -2,7 +2,7 @@
 
 #[cfg(unix)]
 use crate::common::sigterm_once;
-use crate::common::{assert_refused, smolsed, smolsed_with_threads};
+use crate::common::{assert_refused, column, smolsed, smolsed_with_threads};
 
 #[test]
 fn particle_runs_are_reproducible_and_complete() {
@@ -529,18 +529,11 @@ fn a_spectrum_start_makes_rods_of_its_whole_masses() {
         &std::fs::read_to_string(tmp.path().join("spectrum/run.json")).unwrap(),
     )
     .unwrap();
-    let moments = std::fs::read_to_string(tmp.path().join("spectrum/moments.csv")).unwrap();
-    let first: Vec<f64> = moments
-        .lines()
-        .nth(1)
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
+    let moments = tmp.path().join("spectrum/moments.csv");
+    let (t, m1_run) = (column(&moments, "t")[0], column(&moments, "m1")[0]);
     assert!(
-        (first[2] / (m1 / n as f64) - 1.0).abs() < 1e-14,
-        "M1 {} against {}",
-        first[2],
+        (m1_run / (m1 / n as f64) - 1.0).abs() < 1e-14,
+        "M1 {m1_run} against {}",
         m1 / n as f64
     );
     let speed = |k: f64| k.powf(alpha) / (k / 12f64.sqrt());
@@ -557,11 +550,10 @@ fn a_spectrum_start_makes_rods_of_its_whole_masses() {
     }
     r0 /= 2.0 * n as f64;
     let approaches = meta["counters"]["close_approaches"].as_f64().unwrap();
-    let ratio = approaches / (r0 * first[0]);
+    let ratio = approaches / (r0 * t);
     eprintln!("spectrum start: {approaches} approaches, {ratio:.4} of R0 t");
     assert!(
         (0.95..=1.02).contains(&ratio),
-        "{approaches} approaches by t = {}: {ratio} of R0 t",
-        first[0]
+        "{approaches} approaches by t = {t}: {ratio} of R0 t"
     );
 }

@@ -98,3 +98,31 @@ pub fn sigterm_once(
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// The numeric columns of a CSV file, by name.
+pub fn columns(path: &Path) -> Vec<(String, Vec<f64>)> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    names
+        .iter()
+        .enumerate()
+        .map(|(k, n)| (n.clone(), rows.iter().map(|r| r[k]).collect()))
+        .collect()
+}
+
+/// One numeric column of a CSV file, by name.
+pub fn column(path: &Path, name: &str) -> Vec<f64> {
+    columns(path)
+        .into_iter()
+        .find(|c| c.0 == name)
+        .unwrap_or_else(|| panic!("{} has no column {name}", path.display()))
+        .1
+}
