@@ -24,10 +24,11 @@ python_tests() {
     "$py" -m pip install --quiet "xarray>=2022.6" "netCDF4>=1.6" "pandas>=1.4" \
       "dask[distributed]>=2022.6" "tqdm>=4.60"
   fi
-  # the extension is built by maturin in a target directory of its own, in
-  # the ci profile (python/Cargo.toml: release without LTO), with the venv's
-  # maturin (no build isolation, so nothing is fetched again)
-  PATH="$(cd "$venv/bin" && pwd):$PATH" CARGO_TARGET_DIR="$PWD/target/python" MATURIN_PEP517_ARGS="--profile ci" \
+  # the extension is built by maturin in the workspace's target directory and
+  # ci profile (release without LTO), reusing every library the Rust tests
+  # compiled (python/Cargo.toml says how), with the venv's maturin (no build
+  # isolation, so nothing is fetched again)
+  PATH="$(cd "$venv/bin" && pwd):$PATH" MATURIN_PEP517_ARGS="--profile ci" \
     "$py" -m pip install --quiet --no-build-isolation --force-reinstall --no-deps ./python
   SMOLSED_BIN="$PWD/target/ci/smolsed" "$py" -m pytest -q python/tests "$@"
 }
