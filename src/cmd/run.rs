@@ -2,7 +2,7 @@
 //! problem, the engine, the run directory, a summary on stdout.
 
 use crate::args::{McArgs, ParticlesArgs, RunArgs};
-use crate::progress::spinner;
+use crate::progress::{Throttle, spinner};
 use smolsed_study::engines::particles::{Control, Progress, Start, particles_into_dir};
 use smolsed_study::run_dir::{EngineMeta, check_out_dir};
 use smolsed_study::{McProblem, OdeProblem, ParticleProblem, RunData, StudyError, usage};
@@ -65,12 +65,11 @@ pub fn run(args: RunArgs) -> Result<(), StudyError> {
     check_out_dir(out.as_deref(), force)?;
     warn_force(out.as_deref(), force, false);
     let bar = spinner();
-    let mut last_tick = Instant::now();
+    let mut throttle = Throttle::new(Instant::now());
     let data = smolsed_study::run_ode(&problem, command_line(), |t, s| {
-        if last_tick.elapsed().as_millis() > 100 {
+        if throttle.due(Instant::now()) {
             bar.set_message(format!("t = {t:.4}  s = {s:.4e}"));
             bar.tick();
-            last_tick = Instant::now();
         }
     });
     bar.finish_and_clear();
