@@ -232,3 +232,51 @@ fn a_spectrum_start_builds_the_primaries_it_counts() {
     assert_eq!(plan.volume(), 250.0);
     assert_eq!(plan.initial_counts(), vec![(1, 500), (3, 500)]);
 }
+
+/// The mass–dimension relation fitted on a rosette run's projections
+/// (`physical::size_from_particle_run`, what `--size-from` reads) is a
+/// least-squares line of ln m on ln D with m in monomer masses (a rosette
+/// of arm k is k monomer masses, 3k rod lengths): so its sizes of the
+/// projected clusters' own masses have the mean ln(size/D_max) of zero that
+/// the normal equations give, to round-off. A mass left in rod lengths, or
+/// scaled the wrong way, moves it by ln 3 / b or ln 9 / b (0.5–1.1).
+#[test]
+fn the_size_fitted_on_rosettes_reproduces_their_projections_on_average() {
+    let o = RunOptions {
+        monomers: Some(3000),
+        monomer: Some("rosettes".into()),
+        s_values: Some(vec![4.0, 10.0]),
+        ..Default::default()
+    };
+    let plan = ParticleProblem::resolve(&o).unwrap();
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let ctl = smolsed_study::engines::particles::Control {
+        checkpoints: None,
+        every: None,
+        deadline: None,
+        stop: &stop,
+        progress: &|_| {},
+        images: None,
+    };
+    let run = smolsed_study::run_particles(&plan, None, &ctl, vec![]).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = run.save(Some(&tmp.path().join("r")), false).unwrap();
+    let size = smolsed_study::physical::size_from_particle_run(&dir).unwrap();
+    let p = &run.particles.as_ref().unwrap().projections;
+    let logs: Vec<f64> = (0..p.len())
+        .filter(|&k| p.d_max[k] > 0.0)
+        .map(|k| (size.size(p.mass[k] / 3.0) / p.d_max[k]).ln())
+        .collect();
+    assert!(logs.len() > 50, "{} projections", logs.len());
+    let mean = logs.iter().sum::<f64>() / logs.len() as f64;
+    eprintln!(
+        "mean ln(size/D_max) = {mean:e} over {} projections",
+        logs.len()
+    );
+    assert!(mean.abs() < 1e-11, "mean ln(size/D_max) = {mean:e}");
+    // and the relation is not the model's: it was fitted (b is the slope)
+    assert!(matches!(
+        size,
+        smolsed_study::physical::SizeOfMass::Fitted { .. }
+    ));
+}
