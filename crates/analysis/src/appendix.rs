@@ -85,9 +85,9 @@ mod tests {
     /// 3e-4 of 13.5 e^{−3y} below y = 5 (measured 1.7e-10 and 5.8e-5).
     #[test]
     fn exponential_spectra_collapse_onto_the_exact_psi() {
-        for (a, lambda) in [(1e8, 1e-4), (3e5, 2.5e-3)] {
+        for (a, lambda) in [(1e8, 1e-4_f64), (3e5, 2.5e-3)] {
             let n = 400;
-            let (l0, l1) = ((1e-3 * lambda as f64).ln(), (40.0 * lambda as f64).ln());
+            let (l0, l1) = ((1e-3 * lambda).ln(), (40.0 * lambda).ln());
             let bins: Vec<SizeBin> = (0..n)
                 .map(|k| {
                     let lo = (l0 + (l1 - l0) * k as f64 / n as f64).exp();

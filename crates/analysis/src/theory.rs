@@ -140,6 +140,7 @@ mod tests {
 
     #[test]
     fn numerical_exponents_of_the_exact_kernels() {
+        #[allow(clippy::type_complexity)]
         let cases: [(fn(f64, f64) -> f64, [f64; 3]); 3] = [
             (|_, _| 1.0, [0.0, 0.0, 0.0]),
             (|x, y| x + y, [1.0, 0.0, 1.0]),

@@ -118,32 +118,6 @@ fn mean_se(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     (mean * scale, (var / n).sqrt() * scale)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::mean_se;
-
-    /// At unit scale the textbook mean and standard error (values 1, 2, 4:
-    /// mean 7/3, sample variance 7/3, SE √(7/9)); at 10^±300 the same times
-    /// the scale, where the squares alone would overflow or vanish.
-    #[test]
-    fn the_standard_error_holds_at_any_scale() {
-        let base = [1.0, 2.0, 4.0];
-        let (m, se) = mean_se(base.iter().copied());
-        assert!((m - 7.0 / 3.0).abs() < 1e-15 && (se - (7.0f64 / 9.0).sqrt()).abs() < 1e-15);
-        for scale in [1e300, 1e-300, 1e-310] {
-            let (ms, ses) = mean_se(base.iter().map(|v| v * scale));
-            assert!((ms / scale / m - 1.0).abs() < 1e-12, "{scale}: mean {ms}");
-            assert!((ses / scale / se - 1.0).abs() < 1e-12, "{scale}: se {ses}");
-        }
-        assert_eq!(mean_se([0.0, 0.0].into_iter()), (0.0, 0.0));
-        assert!(mean_se([5.0].into_iter()).1.is_nan());
-        // an infinite moment keeps an infinite mean (a remainder would be NaN)
-        let (m, se) = mean_se([f64::INFINITY, f64::INFINITY].into_iter());
-        assert_eq!(m, f64::INFINITY);
-        assert!(se.is_nan());
-    }
-}
-
 /// The N initial masses of a run: each component (mass, number fraction)
 /// gets the whole part of its share N·f, and the particles left over go
 /// one each to the components of the largest remainders (ties to the
@@ -269,4 +243,30 @@ pub fn run_ensemble(
         counters,
         wall_seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mean_se;
+
+    /// At unit scale the textbook mean and standard error (values 1, 2, 4:
+    /// mean 7/3, sample variance 7/3, SE √(7/9)); at 10^±300 the same times
+    /// the scale, where the squares alone would overflow or vanish.
+    #[test]
+    fn the_standard_error_holds_at_any_scale() {
+        let base = [1.0, 2.0, 4.0];
+        let (m, se) = mean_se(base.iter().copied());
+        assert!((m - 7.0 / 3.0).abs() < 1e-15 && (se - (7.0f64 / 9.0).sqrt()).abs() < 1e-15);
+        for scale in [1e300, 1e-300, 1e-310] {
+            let (ms, ses) = mean_se(base.iter().map(|v| v * scale));
+            assert!((ms / scale / m - 1.0).abs() < 1e-12, "{scale}: mean {ms}");
+            assert!((ses / scale / se - 1.0).abs() < 1e-12, "{scale}: se {ses}");
+        }
+        assert_eq!(mean_se([0.0, 0.0].into_iter()), (0.0, 0.0));
+        assert!(mean_se([5.0].into_iter()).1.is_nan());
+        // an infinite moment keeps an infinite mean (a remainder would be NaN)
+        let (m, se) = mean_se([f64::INFINITY, f64::INFINITY].into_iter());
+        assert_eq!(m, f64::INFINITY);
+        assert!(se.is_nan());
+    }
 }

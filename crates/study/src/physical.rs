@@ -588,90 +588,6 @@ const BULK_COLUMNS: [&str; 7] = [
 /// The columns of `spectrum.csv`.
 const SPECTRUM_COLUMNS: [&str; 6] = ["t", "t_s", "d_lo_m", "d_hi_m", "d_m", "dndd_m4"];
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::options::Measure;
-
-    fn cirrus() -> RunOptions {
-        RunOptions {
-            temperature: Some(Measure(228.15)),
-            pressure: Some(Measure(30000.0)),
-            monomer: Some("rosettes".into()),
-            monomer_length: Some(Measure(100e-6)),
-            monomer_width: Some(Measure(30e-6)),
-            number: Some(Measure(1e4)),
-            duration: Some(Measure(1800.0)),
-            ..Default::default()
-        }
-    }
-
-    /// The cloud's factors are smolsed_cloud's, the duration's outputs
-    /// every sixth of it in the model's time, and the law the crossover of
-    /// the monomer's Best number.
-    #[test]
-    fn a_cirrus_cloud_maps_onto_the_model() {
-        let c = Cloud::resolve(&cirrus(), Engine::Ode).unwrap().unwrap();
-        let p = c.problem;
-        assert_eq!(c.units, p.units(Frame::MeanField, 1.0));
-        let t = c.output_times().unwrap();
-        assert_eq!(t.len(), DURATION_OUTPUTS);
-        assert!((t[5] * c.units.time_s / 1800.0 - 1.0).abs() < 1e-15);
-        let law = fall_speed(&cirrus(), Some(&c), 0.55).unwrap();
-        assert_eq!(law, p.crossover());
-        // the air of the gas law and Sutherland's law at −45 °C, 300 hPa
-        assert!((p.air.density - 30000.0 / (287.05 * 228.15)).abs() < 1e-12);
-        let particles = Cloud::resolve(&cirrus(), Engine::Particles)
-            .unwrap()
-            .unwrap();
-        assert_eq!(particles.units, p.units(Frame::Particles, 1.0));
-    }
-
-    #[test]
-    fn an_incomplete_cloud_is_refused_naming_what_is_missing() {
-        let o = RunOptions {
-            number: None,
-            ..cirrus()
-        };
-        let e = Cloud::resolve(&o, Engine::Ode).unwrap_err().to_string();
-        assert!(e.starts_with("number is needed"), "{e}");
-        let o = RunOptions {
-            temperature: None,
-            ..cirrus()
-        };
-        assert!(Cloud::resolve(&o, Engine::Ode).is_err());
-        assert!(
-            Cloud::resolve(&RunOptions::default(), Engine::Ode)
-                .unwrap()
-                .is_none()
-        );
-        let e = fall_speed(
-            &RunOptions {
-                fall_speed: Some("crossover".into()),
-                ..Default::default()
-            },
-            None,
-            0.55,
-        )
-        .unwrap_err()
-        .to_string();
-        assert!(e.starts_with("best_number is needed"), "{e}");
-        let e = fall_speed(
-            &RunOptions {
-                fall_speed: Some("crossover".into()),
-                alpha: Some(0.5),
-                best_number: Some(10.0),
-                ..Default::default()
-            },
-            None,
-            0.5,
-        )
-        .unwrap_err()
-        .to_string();
-        assert!(e.starts_with("alpha is the power law's exponent"), "{e}");
-    }
-}
-
 /// The most whole masses a size-spectrum start may span (the largest size
 /// over the monomer's): a million points, far past any measured spectrum
 /// (1 cm aggregates of 10 µm columns are 10³ monomers in length).
@@ -773,4 +689,88 @@ pub fn spectrum_start(
         .filter(|&(_, c)| c > 0.0)
         .map(|(k, c)| ((k + 1) as f64, c))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::options::Measure;
+
+    fn cirrus() -> RunOptions {
+        RunOptions {
+            temperature: Some(Measure(228.15)),
+            pressure: Some(Measure(30000.0)),
+            monomer: Some("rosettes".into()),
+            monomer_length: Some(Measure(100e-6)),
+            monomer_width: Some(Measure(30e-6)),
+            number: Some(Measure(1e4)),
+            duration: Some(Measure(1800.0)),
+            ..Default::default()
+        }
+    }
+
+    /// The cloud's factors are smolsed_cloud's, the duration's outputs
+    /// every sixth of it in the model's time, and the law the crossover of
+    /// the monomer's Best number.
+    #[test]
+    fn a_cirrus_cloud_maps_onto_the_model() {
+        let c = Cloud::resolve(&cirrus(), Engine::Ode).unwrap().unwrap();
+        let p = c.problem;
+        assert_eq!(c.units, p.units(Frame::MeanField, 1.0));
+        let t = c.output_times().unwrap();
+        assert_eq!(t.len(), DURATION_OUTPUTS);
+        assert!((t[5] * c.units.time_s / 1800.0 - 1.0).abs() < 1e-15);
+        let law = fall_speed(&cirrus(), Some(&c), 0.55).unwrap();
+        assert_eq!(law, p.crossover());
+        // the air of the gas law and Sutherland's law at −45 °C, 300 hPa
+        assert!((p.air.density - 30000.0 / (287.05 * 228.15)).abs() < 1e-12);
+        let particles = Cloud::resolve(&cirrus(), Engine::Particles)
+            .unwrap()
+            .unwrap();
+        assert_eq!(particles.units, p.units(Frame::Particles, 1.0));
+    }
+
+    #[test]
+    fn an_incomplete_cloud_is_refused_naming_what_is_missing() {
+        let o = RunOptions {
+            number: None,
+            ..cirrus()
+        };
+        let e = Cloud::resolve(&o, Engine::Ode).unwrap_err().to_string();
+        assert!(e.starts_with("number is needed"), "{e}");
+        let o = RunOptions {
+            temperature: None,
+            ..cirrus()
+        };
+        assert!(Cloud::resolve(&o, Engine::Ode).is_err());
+        assert!(
+            Cloud::resolve(&RunOptions::default(), Engine::Ode)
+                .unwrap()
+                .is_none()
+        );
+        let e = fall_speed(
+            &RunOptions {
+                fall_speed: Some("crossover".into()),
+                ..Default::default()
+            },
+            None,
+            0.55,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("best_number is needed"), "{e}");
+        let e = fall_speed(
+            &RunOptions {
+                fall_speed: Some("crossover".into()),
+                alpha: Some(0.5),
+                best_number: Some(10.0),
+                ..Default::default()
+            },
+            None,
+            0.5,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("alpha is the power law's exponent"), "{e}");
+    }
 }

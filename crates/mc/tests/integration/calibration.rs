@@ -102,6 +102,7 @@ fn standard_errors_match_the_scatter_of_independent_ensembles() {
     )
     .unwrap();
     // diffsed vanishes for equal masses: rods of mass 1 and 2, half each
+    #[allow(clippy::type_complexity)]
     let cases: [(BuiltinKernel, &[(u64, f64)], Outputs, &str); 2] = [
         (
             BuiltinKernel::Constant,
@@ -118,6 +119,7 @@ fn standard_errors_match_the_scatter_of_independent_ensembles() {
     ];
     for (kernel, components, outputs, label) in cases {
         let ens = ensembles(kernel, components, &outputs, &g, 2000, 8, 64);
+        #[allow(clippy::type_complexity)]
         let quantities: [(&str, fn(&smolsed_mc::OutputStats) -> (f64, f64)); 3] = [
             ("t", |o| o.t),
             ("M0", |o| o.moments[0]),

@@ -33,6 +33,7 @@ fn options(particles: usize, runs: usize, seed: u64) -> EnsembleOptions {
 /// particles × 8 runs; and the standard error shrinks as 1/√(N·R).
 #[test]
 fn sum_and_constant_kernels_match_exact_moments() {
+    #[allow(clippy::type_complexity)]
     let cases: [(BuiltinKernel, [f64; 3], fn(f64) -> (f64, f64)); 2] = [
         (BuiltinKernel::Sum, [0.5, 1.0, 2.0], |t| {
             ((-t).exp(), (2.0 * t).exp())

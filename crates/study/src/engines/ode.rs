@@ -146,7 +146,7 @@ fn metadata(problem: &OdeProblem, sol: &Solution, moments: &Moments) -> OdeMeta 
         _ => f64::NAN,
     };
     let grid = sol.system.grid();
-    let clipped = clipped(sol);
+    let clipped = clipped(&sol.snapshots);
     OdeMeta {
         parameters: problem.clone(),
         kernel: KernelInfo::of(&problem.setup.kernel),
@@ -220,9 +220,9 @@ fn lost_mass_warning(problem: &OdeProblem, moments: &Moments, mass0: f64) -> Opt
 
 /// How many written counts were round-off negatives set to 0, the most
 /// negative of them, and the most negative mass past the top (0 if none).
-fn clipped(sol: &Solution) -> (usize, f64, f64) {
+fn clipped(snapshots: &[smolsed_ode::Snapshot]) -> (usize, f64, f64) {
     let (mut n, mut worst, mut lost) = (0, 0.0f64, 0.0f64);
-    for snap in &sol.snapshots {
+    for snap in snapshots {
         for b in 0..snap.n_bins {
             let c = snap.state[2 * b];
             if c < 0.0 {
@@ -233,4 +233,32 @@ fn clipped(sol: &Solution) -> (usize, f64, f64) {
         lost = lost.min(snap.state[2 * snap.n_bins + 1]);
     }
     (n, worst, lost)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two outputs set by hand, `(N_b, S_b)` per bin then the sink's number
+    /// and mass: counts −1e-18 and −3e-18 (two clipped, the most negative
+    /// −3e-18) beside positive ones, and a sink whose number (−5e-18) and
+    /// mass (−2e-17, then −1e-17) are round-off negatives: the most negative
+    /// lost mass is the sink's mass, −2e-17, not its number.
+    #[test]
+    fn clipping_counts_negative_counts_and_reads_the_sinks_mass() {
+        let snap = |state: Vec<f64>| smolsed_ode::Snapshot {
+            t: 0.0,
+            n_bins: (state.len() - 2) / 2,
+            state,
+            lost_mass: 0.0,
+            lost_fraction: 0.0,
+        };
+        let snaps = [
+            snap(vec![1.0, 1.0, -1e-18, 2e-18, 0.5, 1.5, -5e-18, -2e-17]),
+            snap(vec![0.9, 0.9, 0.1, 0.2, -3e-18, 1e-18, 0.0, -1e-17]),
+        ];
+        assert_eq!(clipped(&snaps), (2, -3e-18, -2e-17));
+        let none = [snap(vec![1.0, 1.0, 0.0, 0.0])];
+        assert_eq!(clipped(&none), (0, 0.0, 0.0));
+    }
 }
