@@ -761,3 +761,31 @@ pub fn particles_into_dir(
     std::fs::remove_dir_all(&cp).io(|| format!("cannot remove {}", cp.display()))?;
     Ok((dir, data))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One output's projections into the table, by hand: the aspect is
+    /// D_w/D (0.5 and 0.25), and 0 for a projection of no extent (a rod
+    /// seen end-on), never 0/0; the clusters are numbered from 0 within
+    /// the output and every column has a row per cluster.
+    #[test]
+    fn projections_append_with_their_aspect_and_a_point_has_aspect_zero() {
+        let mut table = ProjectionTable::default();
+        let p = Projections {
+            t: 2.5,
+            mass: vec![1.0, 3.0, 7.0],
+            d_max: vec![1.0, 0.0, 4.0],
+            d_width: vec![0.5, 0.0, 1.0],
+        };
+        append_projections(&mut table, 3, p);
+        assert_eq!(table.aspect, [0.5, 0.0, 0.25]);
+        assert_eq!(table.cluster, [0, 1, 2]);
+        assert_eq!(table.run, [3, 3, 3]);
+        assert_eq!(table.t, [2.5; 3]);
+        assert_eq!(table.mass, [1.0, 3.0, 7.0]);
+        assert_eq!(table.d_max, [1.0, 0.0, 4.0]);
+        assert_eq!(table.d_width, [0.5, 0.0, 1.0]);
+    }
+}
