@@ -3,7 +3,7 @@
 //! reader of the CSV file gets, bit for bit, integers as integers.
 
 use smolsed_study::run_dir::{Column, Csv, RunData, Values, Written};
-use smolsed_study::{McProblem, OdeProblem, ParticleProblem, RunOptions, Windows, analyze};
+use smolsed_study::{McProblem, OdeProblem, RunOptions, Windows, analyze};
 use std::path::Path;
 
 /// Every column of `columns` equals the column of the same name in the
@@ -150,17 +150,7 @@ fn particle_tables_are_their_files() {
         s_values: Some(vec![4.0, 10.0, 16.0]),
         ..Default::default()
     };
-    let plan = ParticleProblem::resolve(&o).unwrap();
-    let stop = std::sync::atomic::AtomicBool::new(false);
-    let ctl = smolsed_study::engines::particles::Control {
-        checkpoints: None,
-        every: None,
-        deadline: None,
-        stop: &stop,
-        progress: &|_| {},
-        images: None,
-    };
-    let run = smolsed_study::run_particles(&plan, None, &ctl, vec![]).unwrap();
+    let run = crate::particles_in_memory(&o);
     let p = run.particles.as_ref().unwrap();
     assert!(!p.clusters.is_empty() && !p.samples.is_empty());
     // fractal.csv, aspect.csv and largest.csv too: a d_f window the

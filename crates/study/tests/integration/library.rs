@@ -248,17 +248,7 @@ fn the_size_fitted_on_rosettes_reproduces_their_projections_on_average() {
         s_values: Some(vec![4.0, 10.0]),
         ..Default::default()
     };
-    let plan = ParticleProblem::resolve(&o).unwrap();
-    let stop = std::sync::atomic::AtomicBool::new(false);
-    let ctl = smolsed_study::engines::particles::Control {
-        checkpoints: None,
-        every: None,
-        deadline: None,
-        stop: &stop,
-        progress: &|_| {},
-        images: None,
-    };
-    let run = smolsed_study::run_particles(&plan, None, &ctl, vec![]).unwrap();
+    let run = crate::particles_in_memory(&o);
     let tmp = tempfile::tempdir().unwrap();
     let dir = run.save(Some(&tmp.path().join("r")), false).unwrap();
     let size = smolsed_study::physical::size_from_particle_run(&dir).unwrap();
